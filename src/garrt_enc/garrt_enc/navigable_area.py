@@ -1,0 +1,61 @@
+"""The navigable area: where the own ship may sail, as geometry plus its triangulation.
+
+All coordinates are metres in the local frame, shapely order (x = east, y = north).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import shapely
+from shapely.geometry.base import BaseGeometry
+
+from garrt_enc.local_frame import LocalFrame
+from garrt_enc.sampling import RejectionSampler, TriangulationSampler
+from garrt_enc.triangulation import triangulate
+
+
+@dataclass
+class NavigableArea:
+    """Water at least `draught_m + clearance_m` deep, with its constrained Delaunay triangulation."""
+
+    frame: LocalFrame
+    geometry: BaseGeometry  # (Multi)Polygon in local metres; holes are land, shoals and hazards
+    vertices: np.ndarray  # (N, 2) [east, north] of the triangulation
+    triangles: np.ndarray  # (M, 3) vertex indices
+    draught_m: float = 0.0
+    clearance_m: float = 0.0
+    source: str = ""
+
+    @classmethod
+    def from_geometry(
+        cls, geometry: BaseGeometry, frame: LocalFrame, draught_m: float = 0.0, clearance_m: float = 0.0, source: str = ""
+    ) -> NavigableArea:
+        """Triangulate a local-frame geometry into a NavigableArea."""
+        geometry = shapely.make_valid(geometry) if not geometry.is_valid else geometry
+        vertices, triangles = triangulate(geometry)
+        return cls(frame, geometry, vertices, triangles, draught_m, clearance_m, source)
+
+    def __post_init__(self) -> None:
+        shapely.prepare(self.geometry)
+
+    @property
+    def area_m2(self) -> float:
+        return float(self.geometry.area)
+
+    def contains(self, east: np.ndarray | float, north: np.ndarray | float) -> np.ndarray:
+        """True where a point lies in navigable water (boundary included)."""
+        return shapely.intersects_xy(self.geometry, east, north)
+
+    def covers_segments(self, starts: np.ndarray, ends: np.ndarray) -> np.ndarray:
+        """True for each segment (rows of (k, 2) arrays) that lies entirely in navigable water."""
+        starts, ends = np.atleast_2d(starts), np.atleast_2d(ends)
+        lines = shapely.linestrings(np.stack([starts, ends], axis=1))
+        return shapely.covers(self.geometry, lines)
+
+    def triangulation_sampler(self) -> TriangulationSampler:
+        return TriangulationSampler(self.vertices, self.triangles)
+
+    def rejection_sampler(self) -> RejectionSampler:
+        return RejectionSampler(self.geometry)

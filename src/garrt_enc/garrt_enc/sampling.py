@@ -1,0 +1,84 @@
+"""Uniform samplers of a navigable area, behind one interface so the planner can swap them.
+
+`TriangulationSampler` is the paper's scheme: choose a triangle with probability proportional to its
+area (Walker's alias table, O(1) per draw), then P = (1-sqrt(r1))A + sqrt(r1)(1-r2)B + sqrt(r1)r2 C
+(Osada et al. 2002). `RejectionSampler` is the baseline: uniform in the bounding box, keep points in
+water. Both draw in vectorised batches.
+"""
+
+from __future__ import annotations
+
+from typing import Protocol
+
+import numpy as np
+import shapely
+from shapely.geometry.base import BaseGeometry
+
+from garrt_enc.triangulation import triangle_areas
+
+
+class Sampler(Protocol):
+    """Draws points uniformly from a planar region; (n, 2) arrays of [east, north]."""
+
+    def sample(self, n: int, rng: np.random.Generator) -> np.ndarray: ...
+
+
+def _alias_table(weights: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Walker/Vose alias table for drawing index i with probability weights[i] / sum."""
+    n = len(weights)
+    scaled = weights * (n / weights.sum())
+    prob = np.ones(n)
+    alias = np.arange(n)
+    small = [i for i in range(n) if scaled[i] < 1.0]
+    large = [i for i in range(n) if scaled[i] >= 1.0]
+    while small and large:
+        s, g = small.pop(), large.pop()
+        prob[s], alias[s] = scaled[s], g
+        scaled[g] -= 1.0 - scaled[s]
+        (small if scaled[g] < 1.0 else large).append(g)
+    return prob, alias
+
+
+class TriangulationSampler:
+    """Area-weighted triangle choice plus uniform barycentric sampling inside the triangle."""
+
+    def __init__(self, vertices: np.ndarray, triangles: np.ndarray) -> None:
+        areas = triangle_areas(vertices, triangles)
+        if len(areas) == 0 or areas.sum() <= 0.0:
+            raise ValueError("cannot sample an empty triangulation")
+        self._a = vertices[triangles[:, 0]]
+        self._b = vertices[triangles[:, 1]]
+        self._c = vertices[triangles[:, 2]]
+        self._prob, self._alias = _alias_table(areas)
+
+    def sample(self, n: int, rng: np.random.Generator) -> np.ndarray:
+        column = rng.integers(0, len(self._prob), n)
+        keep = rng.random(n) < self._prob[column]
+        tri = np.where(keep, column, self._alias[column])
+        sqrt_r1 = np.sqrt(rng.random(n))[:, None]
+        r2 = rng.random(n)[:, None]
+        return (1.0 - sqrt_r1) * self._a[tri] + sqrt_r1 * (1.0 - r2) * self._b[tri] + sqrt_r1 * r2 * self._c[tri]
+
+
+class RejectionSampler:
+    """Uniform in the bounding box, rejecting points outside the area (the paper's baseline)."""
+
+    def __init__(self, geometry: BaseGeometry) -> None:
+        if geometry.is_empty or geometry.area <= 0.0:
+            raise ValueError("cannot sample an empty area")
+        self._geometry = geometry
+        shapely.prepare(geometry)
+        self._lo = np.array(geometry.bounds[:2])
+        self._hi = np.array(geometry.bounds[2:])
+        self.acceptance = geometry.area / float(np.prod(self._hi - self._lo))
+
+    def sample(self, n: int, rng: np.random.Generator) -> np.ndarray:
+        out, have = np.empty((n, 2)), 0
+        while have < n:
+            batch = max(64, int(1.2 * (n - have) / self.acceptance))
+            pts = self._lo + (self._hi - self._lo) * rng.random((batch, 2))
+            pts = pts[shapely.contains_xy(self._geometry, pts[:, 0], pts[:, 1])]
+            take = min(len(pts), n - have)
+            out[have : have + take] = pts[:take]
+            have += take
+        return out

@@ -1,0 +1,11 @@
+# Kinematic state and particulars of one vessel (own ship or a target), in the local "map" frame.
+std_msgs/Header header      # frame_id "map"; stamp: time of the state
+uint32 mmsi                 # Maritime Mobile Service Identity (0 when unknown)
+float64 north               # [m] north of the map-frame origin
+float64 east                # [m] east of the map-frame origin
+float64 course              # [rad] course over ground, clockwise from north, in [0, 2*pi)
+float64 speed               # [m/s] speed over ground
+float64 heading             # [rad] heading, clockwise from north (NaN when unknown)
+float64 length              # [m] length overall
+float64 beam                # [m] beam (NaN when unknown)
+float64 draught             # [m] draught (NaN when unknown)

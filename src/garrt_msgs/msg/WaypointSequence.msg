@@ -1,0 +1,29 @@
+# A planned path for the own ship, or the reason there is none.
+std_msgs/Header header      # frame_id "map"; stamp: when the plan was made
+
+uint8 SUCCESS=0               # a feasible evasive path was found
+uint8 NO_RISK=1               # no target poses a risk: the waypoints are the nominal route
+uint8 NO_PATH=2               # no feasible path within the time budget
+uint8 START_NOT_NAVIGABLE=3   # the own ship is outside the navigable area
+uint8 GOAL_NOT_NAVIGABLE=4    # the goal is outside the navigable area
+uint8 NO_CHART=5              # no navigable area has been received yet
+uint8 TIMEOUT=6               # planning did not finish before its deadline
+uint8 INVALID_INPUT=7         # a request field was NaN, infinite or out of range
+uint8 STAND_ON=8              # own ship is the stand-on vessel: keep course and speed
+uint8 status
+
+string message              # human-readable explanation of the status
+
+uint8 NONE=0                  # no encounter (no target at risk)
+uint8 HEAD_ON=1               # COLREGs rule 14
+uint8 CROSSING_GIVE_WAY=2     # rule 15, target on own starboard side
+uint8 CROSSING_STAND_ON=3     # rule 15, target on own port side (rule 17: stand on)
+uint8 OVERTAKING=4            # rule 13, own ship overtaking the target
+uint8 encounter               # the encounter that triggered the plan
+uint32 target_mmsi            # MMSI of that target (0 when none)
+
+Waypoint[] waypoints          # first: own ship position; last: the goal
+float64 cost                  # [-] w1 * integral(1 - F) ds + w2 * length, as the planner used it
+float64 length                # [m] path length
+float64 planning_time         # [s] wall time spent planning
+uint32 iterations             # RRT* iterations run
