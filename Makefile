@@ -1,0 +1,43 @@
+# GARRT: `make demo` runs the main job on the embedded default, `make test` runs every test.
+# Both set up .venv (pinned ROS 2 Jazzy wheels + Python dependencies) and build the workspace first,
+# redoing only what changed.
+SHELL := /bin/bash
+VENV_STAMP := .venv/.garrt-installed
+BUILD_STAMP := install/.garrt-built
+REQUIREMENTS := requirements/ros-jazzy.txt requirements/python.txt requirements/constraints.txt
+SOURCES := $(shell find src cmake -type f -not -name '*.pyc' -not -path '*/__pycache__/*' 2>/dev/null) \
+           $(wildcard config/*.yaml)
+PYTEST_ARGS ?=
+
+.PHONY: setup test demo bench lint format clean constraints
+
+setup: $(BUILD_STAMP)
+
+$(VENV_STAMP): $(REQUIREMENTS) scripts/setup_venv.sh
+	@scripts/setup_venv.sh
+
+$(BUILD_STAMP): $(VENV_STAMP) $(SOURCES) scripts/build.sh
+	@mkdir -p log && scripts/build.sh
+
+lint: $(VENV_STAMP)
+	.venv/bin/ruff check src test bench
+	.venv/bin/ruff format --check src test bench
+
+format: $(VENV_STAMP)
+	.venv/bin/ruff format src test bench
+	.venv/bin/ruff check --fix src test bench
+
+test: setup lint
+	@source scripts/env.sh && python -m pytest $(PYTEST_ARGS)
+
+demo: setup
+	./garrt sim config/demo.yaml --report out/demo
+
+bench: setup
+	@source scripts/env.sh && python bench/run_all.py
+
+constraints: $(VENV_STAMP)
+	.venv/bin/python scripts/freeze_constraints.py > requirements/constraints.txt
+
+clean:
+	rm -rf build install log

@@ -1,0 +1,12 @@
+# Source this file to use the built workspace: the venv with the ROS 2 wheels plus install/.
+# (On a normal ROS 2 Jazzy install, source /opt/ros/jazzy/setup.bash and install/setup.bash instead.)
+_garrt_root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+export VIRTUAL_ENV=$_garrt_root/.venv
+export PATH=$VIRTUAL_ENV/bin:$PATH
+export AMENT_PREFIX_PATH=$VIRTUAL_ENV${AMENT_PREFIX_PATH:+:$AMENT_PREFIX_PATH}
+export RMW_IMPLEMENTATION=${RMW_IMPLEMENTATION:-rmw_fastrtps_cpp}
+export ROS_AUTOMATIC_DISCOVERY_RANGE=${ROS_AUTOMATIC_DISCOVERY_RANGE:-LOCALHOST}
+export ROS_LOG_DIR=${ROS_LOG_DIR:-$_garrt_root/log/ros}
+# shellcheck disable=SC1091
+source "$_garrt_root/install/local_setup.bash"
+unset _garrt_root

@@ -1,0 +1,138 @@
+"""Real node processes and a probe node for integration tests.
+
+Nodes run as separate processes from install/ (what `ros2 run` runs), each test run in its own
+ROS_DOMAIN_ID with discovery kept on this machine. Readiness is awaited with deadlines, never
+fixed sleeps; teardown leaves no process or shared-memory file behind.
+"""
+
+from __future__ import annotations
+
+import os
+import signal
+import subprocess
+import time
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+import rclpy
+import yaml
+from rclpy.executors import SingleThreadedExecutor
+from rclpy.node import Node
+from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+
+REPO = Path(__file__).resolve().parents[2]
+INSTALL = REPO / "install"
+
+# Discovery between processes sometimes takes 2-3 s on these machines.
+DISCOVERY_TIMEOUT_S = 15.0
+
+LATCHED = QoSProfile(
+    depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL
+)
+
+
+def executable(package: str, name: str) -> Path:
+    path = INSTALL / package / "lib" / package / name
+    if not path.exists():
+        raise FileNotFoundError(f"{path} is not built: run `make setup`")
+    return path
+
+
+class NodeProcess:
+    """One node executable running as a child process, its output captured in a log file."""
+
+    def __init__(
+        self,
+        program: list[str],
+        name: str,
+        log_dir: Path,
+        parameters: dict[str, Any] | None = None,
+        remappings: dict[str, str] | None = None,
+    ) -> None:
+        self.name = name
+        self.log_path = log_dir / f"{name}.log"
+        command = [*program, "--ros-args"]
+        if parameters:
+            param_file = log_dir / f"{name}.params.yaml"
+            param_file.write_text(yaml.safe_dump({"/**": {"ros__parameters": parameters}}))
+            command += ["--params-file", str(param_file)]
+        for source, target in (remappings or {}).items():
+            command += ["-r", f"{source}:={target}"]
+        self._log = open(self.log_path, "wb")  # noqa: SIM115 (closed in stop())
+        self.process = subprocess.Popen(
+            command, stdout=self._log, stderr=subprocess.STDOUT, start_new_session=True
+        )
+
+    @property
+    def alive(self) -> bool:
+        return self.process.poll() is None
+
+    def output(self) -> str:
+        self._log.flush()
+        return self.log_path.read_text(errors="replace")
+
+    def stop(self, timeout_s: float = 10.0) -> int:
+        """SIGINT, then SIGTERM, then SIGKILL, each with a deadline; returns the exit code."""
+        for sig in (signal.SIGINT, signal.SIGTERM, signal.SIGKILL):
+            if not self.alive:
+                break
+            os.killpg(self.process.pid, sig)
+            try:
+                self.process.wait(timeout=timeout_s)
+            except subprocess.TimeoutExpired:
+                continue
+        self._log.close()
+        return self.process.returncode
+
+
+class Probe:
+    """A node in the test process for talking to the nodes under test, with deadlines."""
+
+    def __init__(self, context: rclpy.Context, name: str = "test_probe") -> None:
+        self.node = Node(name, context=context)
+        self.executor = SingleThreadedExecutor(context=context)
+        self.executor.add_node(self.node)
+
+    def spin_until(self, predicate: Callable[[], bool], timeout_s: float, what: str) -> None:
+        deadline = time.monotonic() + timeout_s
+        while not predicate():
+            if time.monotonic() > deadline:
+                raise TimeoutError(f"timed out after {timeout_s:.0f} s waiting for {what}")
+            self.executor.spin_once(timeout_sec=0.05)
+
+    def collect(self, msg_type, topic: str, qos: QoSProfile | int = 10) -> list:
+        """Subscribe now; the returned list fills with messages as the probe spins."""
+        received: list = []
+        self.node.create_subscription(msg_type, topic, received.append, qos)
+        return received
+
+    def wait_for_message(
+        self,
+        msg_type,
+        topic: str,
+        timeout_s: float = DISCOVERY_TIMEOUT_S,
+        qos: QoSProfile | int = LATCHED,
+        accept: Callable[[Any], bool] = lambda m: True,
+    ):
+        received = self.collect(msg_type, topic, qos)
+        self.spin_until(lambda: any(accept(m) for m in received), timeout_s, f"a message on {topic}")
+        return next(m for m in received if accept(m))
+
+    def call(self, srv_type, name: str, request, timeout_s: float = DISCOVERY_TIMEOUT_S):
+        client = self.node.create_client(srv_type, name)
+        self.spin_until(client.service_is_ready, timeout_s, f"service {name}")
+        future = client.call_async(request)
+        self.spin_until(future.done, timeout_s, f"a reply from {name}")
+        return future.result()
+
+    def wait_for_subscribers(self, publisher, count: int = 1, timeout_s: float = DISCOVERY_TIMEOUT_S) -> None:
+        self.spin_until(
+            lambda: publisher.get_subscription_count() >= count,
+            timeout_s,
+            f"{count} subscriber(s) on {publisher.topic_name}",
+        )
+
+    def destroy(self) -> None:
+        self.executor.shutdown(timeout_sec=1.0)
+        self.node.destroy_node()
