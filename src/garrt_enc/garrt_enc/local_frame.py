@@ -23,6 +23,9 @@ class LocalFrame:
     _inverse: Transformer = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
+        # plain floats: a numpy scalar's repr ("np.float64(...)") is not a valid PROJ value
+        object.__setattr__(self, "origin_lat", float(self.origin_lat))
+        object.__setattr__(self, "origin_lon", float(self.origin_lon))
         if not (np.isfinite(self.origin_lat) and np.isfinite(self.origin_lon)):
             raise ValueError(f"origin must be finite, got {self.origin_lat}, {self.origin_lon}")
         if not (-90.0 < self.origin_lat < 90.0 and -180.0 <= self.origin_lon <= 180.0):
@@ -60,6 +63,4 @@ class LocalFrame:
         """A shapely geometry in (east, north) metres -> the same geometry in lon/lat."""
         import shapely
 
-        return shapely.transform(
-            geometry, lambda xy: np.column_stack(self.to_geodetic(xy[:, 0], xy[:, 1]))
-        )
+        return shapely.transform(geometry, lambda xy: np.column_stack(self.to_geodetic(xy[:, 0], xy[:, 1])))

@@ -40,24 +40,40 @@ def _alias_table(weights: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
 
 
 class TriangulationSampler:
-    """Area-weighted triangle choice plus uniform barycentric sampling inside the triangle."""
+    """Area-weighted triangle choice plus uniform barycentric sampling inside the triangle.
+
+    The paper's P = (1-sqrt(r1))A + sqrt(r1)(1-r2)B + sqrt(r1)r2 C is evaluated in the equal form
+    P = A + sqrt(r1)((B-A) + r2(C-B)), from per-triangle tables of A, B-A and C-B (one contiguous
+    float64 array per coordinate, so each draw costs plain 1-D gathers). One uniform u picks the alias
+    column floor(u M) and its fractional part decides column or alias: all randoms of a batch come
+    from a single rng.random call.
+    """
 
     def __init__(self, vertices: np.ndarray, triangles: np.ndarray) -> None:
+        vertices = np.asarray(vertices, dtype=np.float64)
         areas = triangle_areas(vertices, triangles)
         if len(areas) == 0 or areas.sum() <= 0.0:
             raise ValueError("cannot sample an empty triangulation")
-        self._a = vertices[triangles[:, 0]]
-        self._b = vertices[triangles[:, 1]]
-        self._c = vertices[triangles[:, 2]]
+        a, b, c = (vertices[triangles[:, k]] for k in range(3))
+        # rows: A_east, A_north, (B-A)_east, (B-A)_north, (C-B)_east, (C-B)_north
+        self._table = np.ascontiguousarray(np.hstack([a, b - a, c - b]).T)
         self._prob, self._alias = _alias_table(areas)
 
     def sample(self, n: int, rng: np.random.Generator) -> np.ndarray:
-        column = rng.integers(0, len(self._prob), n)
-        keep = rng.random(n) < self._prob[column]
-        tri = np.where(keep, column, self._alias[column])
-        sqrt_r1 = np.sqrt(rng.random(n))[:, None]
-        r2 = rng.random(n)[:, None]
-        return (1.0 - sqrt_r1) * self._a[tri] + sqrt_r1 * (1.0 - r2) * self._b[tri] + sqrt_r1 * r2 * self._c[tri]
+        r = rng.random((3, n))  # rows: alias draw, r1, r2
+        scaled = r[0] * len(self._prob)
+        column = scaled.astype(np.intp)
+        tri = np.where(scaled - column < self._prob[column], column, self._alias[column])
+        sqrt_r1, r2 = np.sqrt(r[1]), r[2]
+        out = np.empty((n, 2))
+        for k in range(2):  # P_k = A_k + sqrt(r1) ((B-A)_k + r2 (C-B)_k), in place
+            p = self._table[4 + k][tri]
+            p *= r2
+            p += self._table[2 + k][tri]
+            p *= sqrt_r1
+            p += self._table[k][tri]
+            out[:, k] = p
+        return out
 
 
 class RejectionSampler:

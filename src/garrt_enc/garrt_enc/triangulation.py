@@ -26,7 +26,8 @@ def triangulate(geometry: BaseGeometry) -> tuple[np.ndarray, np.ndarray]:
 
     Each hole is marked with `point_on_surface()`, never its centroid: a C-shaped shoal's centroid
     lies outside it, and `triangle` would then eat the water around it. No points are added
-    (flag 'p' only), so the triangle edges lie on the polygon boundary.
+    (flag 'p'; 'Q' keeps `triangle` quiet), so the triangle edges lie on the polygon boundary.
+    Repeated coordinates (a hole touching the shell at a point) are merged before triangulating.
     """
     all_vertices, all_triangles, offset = [], [], 0
     for polygon in polygons_of(geometry):
@@ -39,10 +40,13 @@ def triangulate(geometry: BaseGeometry) -> tuple[np.ndarray, np.ndarray]:
             count += len(ring_vertices)
             if k > 0:
                 holes.append(np.asarray(shapely.Polygon(ring).point_on_surface().coords[0]))
-        data = {"vertices": np.vstack(vertices), "segments": np.vstack(segments)}
+        unique, inverse = np.unique(np.vstack(vertices), axis=0, return_inverse=True)
+        edges = inverse.reshape(-1)[np.vstack(segments)]
+        edges = edges[edges[:, 0] != edges[:, 1]]
+        data = {"vertices": unique, "segments": np.unique(np.sort(edges, axis=1), axis=0)}
         if holes:
             data["holes"] = np.vstack(holes)
-        result = triangle.triangulate(data, "p")
+        result = triangle.triangulate(data, "pQ")
         if "triangles" not in result:
             continue
         all_vertices.append(result["vertices"])

@@ -1,0 +1,195 @@
+"""From chart layers to the navigable area of one ship: filter, crop, simplify, triangulate.
+
+Navigable water for draught D and under-keel clearance c is the union of depth areas (DEPARE) and
+dredged areas (DRGARE) whose minimum depth DRVAL1 >= D + c, minus land (LNDARE), minus hazards
+(OBSTRN, WRECKS, UWTROC) whose sounding VALSOU < D + c or is unknown, each grown by a buffer.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+import shapely
+from shapely.geometry.base import BaseGeometry
+
+from garrt_enc.chart_reader import ChartData
+from garrt_enc.errors import InputError
+from garrt_enc.geofilter import Geofilter, geofilter_polygon, is_box
+from garrt_enc.local_frame import LocalFrame
+from garrt_enc.navigable_area import NavigableArea
+from garrt_enc.simplification import polygonal_part, simplify_inside
+
+DEFAULT_HAZARD_BUFFER_M = 20.0  # keep-off distance around point hazards and their outlines
+HAZARD_QUAD_SEGS = 4  # 16-gon discs: within 2 % of the radius, few vertices
+METRES_PER_DEGREE_LAT = 111_320.0  # only to widen the hazard search box, never for geometry
+MIN_PART_AREA_M2 = 1.0  # slivers left by cropping (water lost, never added)
+
+
+@dataclass
+class BuildStats:
+    """What building the area cost: seconds per stage and vertex counts around simplification."""
+
+    timings_s: dict[str, float] = field(default_factory=dict)
+    depth_areas_used: int = 0
+    hazards_removed: int = 0
+    vertices_unsimplified: int = 0
+    vertices_simplified: int = 0
+
+    @property
+    def vertex_reduction(self) -> float:
+        """Fraction of boundary vertices removed by simplification."""
+        if self.vertices_unsimplified == 0:
+            return 0.0
+        return 1.0 - self.vertices_simplified / self.vertices_unsimplified
+
+
+def build_navigable_area(
+    chart: ChartData,
+    draught_m: float,
+    clearance_m: float = 0.0,
+    geofilter: Geofilter | None = None,
+    simplify_m: float = 0.0,
+    hazard_buffer_m: float = DEFAULT_HAZARD_BUFFER_M,
+    origin: LocalFrame | tuple[float, float] | None = None,
+) -> tuple[NavigableArea, BuildStats]:
+    """The triangulated navigable area for draught + clearance, in a local frame.
+
+    `geofilter` is a (lon_min, lat_min, lon_max, lat_max) box or a lon/lat polygon (None: the whole
+    chart). `origin` is a LocalFrame or (lat, lon) in degrees; by default the centre of the geofilter
+    (or of the navigable water when there is none). Raises InputError when the geofilter misses the
+    chart, holds no depth areas, or no water is deep enough.
+    """
+    for name, value in (("draught_m", draught_m), ("clearance_m", clearance_m), ("simplify_m", simplify_m)):
+        if not (np.isfinite(value) and value >= 0.0):
+            raise InputError(f"{name} must be a finite value >= 0, got {value}")
+    if not (np.isfinite(hazard_buffer_m) and hazard_buffer_m >= 0.0):
+        raise InputError(f"hazard_buffer_m must be a finite value >= 0, got {hazard_buffer_m}")
+    stats = BuildStats()
+    clock = _StageClock(stats.timings_s)
+    required_m = draught_m + clearance_m
+
+    region = geofilter_polygon(geofilter) if geofilter is not None else None
+    depth, land, hazards = _filter(chart, required_m, region, hazard_buffer_m)
+    stats.depth_areas_used, stats.hazards_removed = len(depth), len(hazards)
+    clock.lap("filter")
+
+    frame = _frame(origin, region, depth)
+    water = _crop(depth, land, hazards, region, frame, hazard_buffer_m)
+    if water.is_empty:
+        raise InputError(
+            f"no navigable water at least {required_m:g} m deep is left after removing land and hazards"
+        )
+    clock.lap("crop")
+
+    stats.vertices_unsimplified = int(shapely.get_num_coordinates(water))
+    simplified = simplify_inside(water, simplify_m)
+    if simplified.is_empty:
+        raise InputError(
+            f"simplification by {simplify_m:g} m removed all navigable water; use a smaller tolerance"
+        )
+    stats.vertices_simplified = int(shapely.get_num_coordinates(simplified))
+    clock.lap("simplify")
+
+    source = ", ".join(chart.sources)
+    area = NavigableArea.from_geometry(simplified, frame, draught_m, clearance_m, source)
+    clock.lap("triangulate")
+    return area, stats
+
+
+class _StageClock:
+    def __init__(self, timings: dict[str, float]) -> None:
+        self.timings, self.last = timings, time.perf_counter()
+
+    def lap(self, stage: str) -> None:
+        now = time.perf_counter()
+        self.timings[stage] = now - self.last
+        self.last = now
+
+
+def _filter(
+    chart: ChartData, required_m: float, region: BaseGeometry | None, hazard_buffer_m: float
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Depth areas deep enough, land and dangerous hazards, all in or near the region (lon/lat)."""
+    depth = chart.depth_areas
+    if region is not None:
+        if not shapely.intersects(shapely.box(*chart.bounds), region):
+            raise InputError(
+                f"geofilter {region.bounds} lies outside the chart {tuple(map(float, chart.bounds))}"
+            )
+        shapely.prepare(region)
+        in_region = shapely.intersects(region, depth)
+        if not in_region.any():
+            raise InputError(f"no depth areas in geofilter {region.bounds}")
+    else:
+        in_region = np.ones(len(depth), dtype=bool)
+    deep = in_region & (chart.drval1 >= required_m)  # NaN (unknown depth) is never deep enough
+    if not deep.any():
+        raise InputError(
+            f"no depth area at least {required_m:g} m deep (DRVAL1) in the "
+            f"{'geofilter' if region is not None else 'chart'}; deepest DRVAL1 there is "
+            f"{np.nanmax(chart.drval1[in_region], initial=-np.inf):g} m"
+        )
+    depth = depth[deep]
+    near = shapely.box(*shapely.total_bounds(depth))
+    margin_deg = 2.0 * hazard_buffer_m / (METRES_PER_DEGREE_LAT * np.cos(np.radians(near.centroid.y)))
+    near = near.buffer(margin_deg, join_style="mitre")
+    land = chart.land[shapely.intersects(near, chart.land)]
+    dangerous = ~(chart.valsou >= required_m)  # unknown soundings count as dangerous
+    hazards = chart.hazards[dangerous & shapely.intersects(near, chart.hazards)]
+    return depth, land, hazards
+
+
+def _frame(
+    origin: LocalFrame | tuple[float, float] | None, region: BaseGeometry | None, depth: np.ndarray
+) -> LocalFrame:
+    if isinstance(origin, LocalFrame):
+        return origin
+    if origin is not None:
+        lat, lon = origin
+        try:
+            return LocalFrame(float(lat), float(lon))
+        except ValueError as error:
+            raise InputError(f"origin (lat, lon) invalid: {error}") from error
+    lon_min, lat_min, lon_max, lat_max = region.bounds if region is not None else shapely.total_bounds(depth)
+    return LocalFrame(0.5 * (lat_min + lat_max), 0.5 * (lon_min + lon_max))
+
+
+def _crop(
+    depth: np.ndarray,
+    land: np.ndarray,
+    hazards: np.ndarray,
+    region: BaseGeometry | None,
+    frame: LocalFrame,
+    hazard_buffer_m: float,
+) -> BaseGeometry:
+    """Union of the depth areas cropped to the region, minus land and buffered hazards, local metres."""
+    if region is not None:
+        depth = (
+            shapely.clip_by_rect(depth, *region.bounds)
+            if is_box(region)
+            else shapely.intersection(depth, region)
+        )
+    water = shapely.union_all(frame.geometry_to_local(depth[~shapely.is_empty(depth)]))
+    land = frame.geometry_to_local(land)
+    is_area = shapely.get_type_id(land) == shapely.GeometryType.POLYGON
+    obstacles = [land[is_area]]
+    if hazard_buffer_m > 0.0:  # land points and lines are islets and coastline: keep off them too
+        grown = shapely.buffer(
+            np.concatenate([land[~is_area], frame.geometry_to_local(hazards)]),
+            hazard_buffer_m,
+            quad_segs=HAZARD_QUAD_SEGS,
+        )
+        obstacles.append(grown)
+    else:
+        obstacles.append(
+            frame.geometry_to_local(hazards[shapely.get_type_id(hazards) == shapely.GeometryType.POLYGON])
+        )
+    obstacles = np.concatenate(obstacles)
+    shapely.prepare(water)
+    obstacles = obstacles[shapely.intersects(water, obstacles)]
+    if len(obstacles):
+        water = shapely.difference(water, shapely.union_all(obstacles))
+    parts = shapely.get_parts(polygonal_part(water))
+    return polygonal_part(shapely.GeometryCollection(parts[shapely.area(parts) >= MIN_PART_AREA_M2].tolist()))
