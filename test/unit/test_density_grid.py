@@ -1,0 +1,106 @@
+"""DensityGrid lookups against closed forms, npz round trip and the cache."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from garrt_enc.errors import InputError
+from garrt_planner.density_grid import DensityGrid
+
+
+def _grid(
+    values: np.ndarray, north0: float = -100.0, east0: float = -200.0, resolution: float = 10.0
+) -> DensityGrid:
+    return DensityGrid(55.0, 10.0, north0, east0, resolution, values, 50.0, 60.0, 2.0, 1234, {"note": "test"})
+
+
+def _plane_grid() -> DensityGrid:
+    """F = a plane in east and north, which bilinear interpolation reproduces exactly."""
+    north = -100.0 + 10.0 * np.arange(41)
+    east = -200.0 + 10.0 * np.arange(61)
+    values = 0.5 + 0.001 * east[None, :] + 0.0005 * north[:, None]
+    return _grid(values / values.max())
+
+
+def test_lookups_reproduce_a_plane_and_are_zero_outside():
+    grid = _plane_grid()
+    scale = 1 / (0.5 + 0.001 * 400 + 0.0005 * 300)
+    rng = np.random.default_rng(3)
+    east = rng.uniform(-200, 400, 500)
+    north = rng.uniform(-100, 300, 500)
+    expected = (0.5 + 0.001 * east + 0.0005 * north) * scale
+    np.testing.assert_allclose(grid.values_at(east, north), expected, atol=1e-6)
+    single = [grid.value_at(float(e), float(n)) for e, n in zip(east, north, strict=True)]
+    np.testing.assert_allclose(single, expected, atol=1e-6)
+    outside_e = np.array([-200.5, 400.5, 0.0, 0.0])
+    outside_n = np.array([0.0, 0.0, -100.5, 300.5])
+    assert np.all(grid.values_at(outside_e, outside_n) == 0)
+    assert all(grid.value_at(e, n) == 0 for e, n in zip(outside_e, outside_n, strict=True))
+    assert grid.value_at(400.0, 300.0) == pytest.approx(1.0, abs=1e-6)  # the far corner is inside
+
+
+def test_edge_cost_matches_the_integral_of_one_minus_f():
+    grid = _plane_grid()
+    scale = 1 / (0.5 + 0.001 * 400 + 0.0005 * 300)
+
+    def exact(e0, n0, e1, n1):  # (1 - F) is linear along a segment: mean of the end values times length
+        f0 = (0.5 + 0.001 * e0 + 0.0005 * n0) * scale
+        f1 = (0.5 + 0.001 * e1 + 0.0005 * n1) * scale
+        return math.hypot(e1 - e0, n1 - n0) * (1 - 0.5 * (f0 + f1))
+
+    segments = [
+        (-150.0, -50.0, 350.0, 250.0),
+        (0.0, 0.0, 3.0, 4.0),
+        (10.0, 10.0, 10.0, 10.0),
+        (-190, 290, 390, -90),
+    ]
+    for seg in segments:
+        assert grid.edge_cost(*seg) == pytest.approx(exact(*seg), abs=1e-4)
+    starts = np.array([s[:2] for s in segments])
+    ends = np.array([s[2:] for s in segments])
+    np.testing.assert_allclose(grid.edge_costs(starts, ends), [exact(*s) for s in segments], atol=1e-4)
+
+
+def test_edge_cost_on_a_bump_is_accurate_to_the_grid():
+    """A narrow Gaussian lane crossed at an angle: trapezoid at half a cell against fine quadrature."""
+    north = np.arange(0.0, 1000.0, 10.0)
+    east = np.arange(0.0, 1000.0, 10.0)
+    values = np.exp(-0.5 * ((east[None, :] - 500.0) / 25.0) ** 2) * np.ones((len(north), 1))
+    grid = DensityGrid(0.0, 0.0, 0.0, 0.0, 10.0, values, 25.0, 25.0, 0.0, 1)
+    e0, n0, e1, n1 = 100.0, 100.0, 900.0, 700.0
+    s = np.linspace(0.0, 1.0, 200_001)
+    fine = np.trapezoid(1.0 - grid.values_at(e0 + s * (e1 - e0), n0 + s * (n1 - n0)), s) * 1000.0
+    assert grid.edge_cost(e0, n0, e1, n1) == pytest.approx(fine, abs=0.05)
+    assert grid.edge_cost(e0, n0, e1, n1) < 1000.0 - 50.0  # the lane is worth about 25*sqrt(2 pi)*1.25 m
+
+
+def test_npz_round_trip_and_format(tmp_path):
+    grid = _plane_grid()
+    path = tmp_path / "grid.npz"
+    grid.save_npz(path)
+    with np.load(path) as data:
+        assert data["density"].shape == (41, 61) and data["density"].max() == pytest.approx(1.0)
+        np.testing.assert_allclose(data["north"], -100.0 + 10.0 * np.arange(41))
+        np.testing.assert_allclose(data["east"], -200.0 + 10.0 * np.arange(61))
+        assert data["origin_lat"] == 55.0 and data["origin_lon"] == 10.0
+        np.testing.assert_allclose(data["bandwidth_m"], [50.0, 60.0])
+    again = DensityGrid.load_npz(path)
+    np.testing.assert_array_equal(again.values, grid.values)
+    assert (again.north0, again.east0, again.resolution_m, again.positions) == (-100.0, -200.0, 10.0, 1234)
+    assert again.metadata == {"note": "test"} and again.min_draught_m == 2.0
+
+
+def test_bad_grids_and_files_are_clear_errors(tmp_path):
+    with pytest.raises(ValueError, match="2-D"):
+        _grid(np.ones(5))
+    broken = tmp_path / "broken.npz"
+    broken.write_bytes(b"not a zip")
+    with pytest.raises(InputError, match="broken.npz"):
+        DensityGrid.load_npz(broken)
+    other = tmp_path / "other.npz"
+    np.savez(other, density=np.ones((3, 3)))
+    with pytest.raises(InputError, match="missing"):
+        DensityGrid.load_npz(other)

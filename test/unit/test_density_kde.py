@@ -1,0 +1,151 @@
+"""The set N_D and the FFT kernel density: against scipy's exact KDE and on the real DMA sample."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from data_paths import shared_data
+from scipy import linalg
+from scipy.stats import gaussian_kde
+
+from garrt_ais_sim.ais_readers import read_ais
+from garrt_ais_sim.ais_records import KNOT_M_S, AisRecords
+from garrt_enc.errors import InputError
+from garrt_enc.local_frame import LocalFrame
+from garrt_planner.density import (
+    DensityParams,
+    GridSpec,
+    build_density_grid,
+    filter_records,
+    kde_grid,
+    select_bandwidth,
+)
+from garrt_planner.density_grid import DensityGrid, cached_density_grid
+
+DMA_SAMPLE = "ais/dma_ais-sample_20131112_1200-1205.nmea.gz"
+GREAT_BELT = (10.6, 55.0, 11.3, 55.7)  # lon_min, lat_min, lon_max, lat_max
+LITTLE_BELT = (9.55, 55.2, 9.95, 55.65)
+
+
+def _exact_kde(east, north, spec: GridSpec, bandwidth):
+    """scipy's gaussian_kde with the covariance fixed to diag(h_e^2, h_n^2) (not data-scaled)."""
+    kde = gaussian_kde(np.vstack([east, north]), bw_method=1.0)
+    covariance = np.diag([bandwidth[1] ** 2, bandwidth[0] ** 2])
+    kde._data_covariance = covariance  # scipy keeps H = data covariance * factor^2; fix it to ours
+    kde._data_cho_cov = linalg.cholesky(covariance, lower=True)
+    kde.set_bandwidth(1.0)
+    np.testing.assert_allclose(kde.covariance, covariance)
+    e, n = np.meshgrid(spec.east0 + spec.resolution * np.arange(spec.cols),
+                       spec.north0 + spec.resolution * np.arange(spec.rows))  # fmt: skip
+    return kde(np.vstack([e.ravel(), n.ravel()])).reshape(e.shape)
+
+
+@pytest.mark.parametrize("bandwidth", [(60.0, 60.0), (40.0, 90.0)])
+def test_fft_kde_matches_exact_kde_within_one_percent(bandwidth):
+    rng = np.random.default_rng(7)
+    # a lane, a crossing track and points beyond the grid's edge whose tails reach into it
+    east = np.concatenate([rng.normal(0, 300, 800), rng.uniform(-1500, 1500, 800), rng.normal(1700, 50, 100)])
+    north = np.concatenate([rng.normal(300, 60, 800), 0.4 * east[800:1600] + rng.normal(0, 30, 800),
+                            rng.normal(0, 50, 100)])  # fmt: skip
+    spec = GridSpec.covering((-1500.0, -800.0, 1500.0, 1000.0), 20.0)
+    fft = kde_grid(east, north, spec, bandwidth)
+    exact = _exact_kde(east, north, spec, bandwidth)
+    assert np.abs(fft / fft.max() - exact / exact.max()).max() < 0.01
+    assert np.abs(fft - exact).max() < 0.01 * exact.max()  # also as a density in 1/m^2
+
+
+def _records(lat, lon, sog_kn, draught) -> AisRecords:
+    n = len(lat)
+    return AisRecords.from_columns(
+        n,
+        mmsi=np.arange(n) + 1,
+        t=np.zeros(n),
+        lat=np.asarray(lat, float),
+        lon=np.asarray(lon, float),
+        sog=np.asarray(sog_kn, float) * KNOT_M_S,
+        draught=np.asarray(draught, float),
+    )
+
+
+def test_filter_counts_after_each_step():
+    records = _records(
+        lat=[55.1, 55.2, 55.3, 56.5, 55.4, 55.5, 55.6, 55.7],
+        lon=[10.7, 10.8, 10.9, 10.9, 11.0, 11.1, 11.2, 11.3],
+        sog_kn=[10, 0.2, 60, 10, np.nan, 12, 14, 0.6],
+        draught=[8.0, 8.0, 8.0, 8.0, 8.0, np.nan, 4.0, 9.0],
+    )
+    everyone = filter_records(records, GREAT_BELT)
+    assert everyone.counts == {"input": 8, "in_region": 7, "in_speed_range": 4,
+                               "unknown_draught_excluded": 0, "draught_at_least_min": 4}  # fmt: skip
+    deep = filter_records(records, GREAT_BELT, min_draught_m=5.0)
+    assert deep.counts["unknown_draught_excluded"] == 1 and deep.counts["draught_at_least_min"] == 2
+    assert sorted(deep.records.lat.tolist()) == [55.1, 55.7]
+
+
+def test_bandwidth_selectors_scale_with_the_data():
+    rng = np.random.default_rng(2)
+    east, north = rng.normal(0, 400, 5000), rng.normal(0, 100, 5000)
+    for method in ("scott", "silverman", "isj"):
+        h_north, h_east = select_bandwidth(east, north, method)
+        assert 2.5 < h_east / h_north < 6.0, method
+    assert select_bandwidth(east, north, "scott")[1] == pytest.approx(np.std(east, ddof=1) * 5000 ** (-1 / 6))
+
+
+def test_dma_great_belt_density_follows_the_traffic():
+    records, _ = read_ais([shared_data(DMA_SAMPLE)])
+    grid, report = build_density_grid(
+        records, DensityParams(GREAT_BELT, bandwidth_m=200.0, resolution_m=100.0)
+    )
+    assert report["kept"]["in_region"] == 713  # the data README's Great Belt figure
+    assert report["kept"]["in_speed_range"] == grid.positions == 373  # moored and drifting ones left out
+    assert grid.values.max() == pytest.approx(1.0) and grid.values.min() >= 0
+    kept = filter_records(records, GREAT_BELT).records
+    east, north = LocalFrame(grid.origin_lat, grid.origin_lon).to_local(kept.lon, kept.lat)
+    # F is high where the vessels sailed, far above its mean over the whole box
+    assert np.median(grid.values_at(east, north)) > 0.05
+    assert grid.values_at(east, north).mean() > 50 * grid.values.mean()
+
+
+def test_dma_danish_waters_deeper_vessels_are_a_subset():
+    records, _ = read_ais([shared_data(DMA_SAMPLE)])
+    danish = (9.0, 54.0, 13.0, 58.0)
+    shallow, _ = build_density_grid(records, DensityParams(danish, bandwidth_m=3000.0, resolution_m=1000.0))
+    deep, report = build_density_grid(
+        records, DensityParams(danish, bandwidth_m=3000.0, resolution_m=1000.0, min_draught_m=5.0)
+    )
+    # 5 minutes of data: only 99 vessels sent a type 5; the rest are excluded for D > 0 and counted
+    assert report["kept"]["unknown_draught_excluded"] == 8_938 and deep.positions == 95
+    assert shallow.positions == 9_288 and deep.values.shape == shallow.values.shape
+    deep_cells = deep.values > 0.5
+    assert np.all(shallow.values[deep_cells] > 0)  # deep vessels sailed where traffic is
+
+
+def test_no_positions_and_bad_parameters_are_input_errors():
+    records = _records([55.5], [10.9], [10], [8.0])
+    with pytest.raises(InputError, match="no AIS positions left"):
+        build_density_grid(records, DensityParams(LITTLE_BELT))
+    with pytest.raises(InputError, match="bbox"):
+        DensityParams((11.0, 55.0, 10.0, 56.0))
+    with pytest.raises(InputError, match="coarser than the bandwidth"):
+        build_density_grid(records, DensityParams(GREAT_BELT, bandwidth_m=20.0, resolution_m=50.0))
+
+
+def test_cache_reuses_until_an_input_or_parameter_changes(tmp_path):
+    source = shared_data("ais/dma_538004030_drift_1.nmea")
+    path = tmp_path / "drift.nmea"
+    path.write_bytes(source.read_bytes())
+    params = DensityParams((11.0, 56.0, 13.0, 58.0), bandwidth_m=300.0, resolution_m=150.0)
+    first, reused = cached_density_grid(tmp_path / "cache", [path], params)
+    assert not reused and first.positions > 0
+    again, reused = cached_density_grid(tmp_path / "cache", [path], params)
+    assert reused and np.array_equal(again.values, first.values)
+    _, reused = cached_density_grid(
+        tmp_path / "cache", [path], DensityParams(**{**params.as_dict(), "bandwidth_m": 400.0})
+    )
+    assert not reused
+    with open(path, "ab") as stream:
+        stream.write(b"\n")
+    _, reused = cached_density_grid(tmp_path / "cache", [path], params)
+    assert not reused
+    assert len(list((tmp_path / "cache").glob("density-*.npz"))) == 3
+    assert isinstance(DensityGrid.load_npz(next((tmp_path / "cache").glob("*.npz"))), DensityGrid)
