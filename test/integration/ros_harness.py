@@ -136,3 +136,12 @@ class Probe:
     def destroy(self) -> None:
         self.executor.shutdown(timeout_sec=1.0)
         self.node.destroy_node()
+
+
+def set_parameters(probe: Probe, node_name: str, **values: Any) -> list:
+    """Set parameters on a running node through its set_parameters service; returns the results."""
+    from rcl_interfaces.srv import SetParameters
+    from rclpy.parameter import Parameter
+
+    request = SetParameters.Request(parameters=[Parameter(k, value=v).to_parameter_msg() for k, v in values.items()])
+    return probe.call(SetParameters, f"/{node_name}/set_parameters", request).results

@@ -7,7 +7,8 @@ float64 draught             # [m] draught the area was made for
 float64 clearance           # [m] under-keel clearance the area was made for
 float64 area                # [m^2] total navigable area
 
-# Polygon rings, flattened: ring i has ring_lengths[i] points starting after the previous ring.
+# Polygon rings, flattened: ring i has ring_lengths[i] points starting after the previous ring
+# (closed implicitly: the first point is not repeated at the end).
 # ring_is_hole[i] is true for interior rings (land, shoals, hazards) of the preceding exterior ring.
 float64[] ring_north        # [m]
 float64[] ring_east         # [m]

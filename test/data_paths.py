@@ -1,0 +1,26 @@
+"""Where the real data for tests lives (../shared/data beside the checkout, or $GARRT_SHARED_DATA)."""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+import pytest
+
+REPO = Path(__file__).resolve().parents[1]
+SHARED_DATA = Path(os.environ.get("GARRT_SHARED_DATA", REPO.parent / "shared" / "data"))
+
+
+def shared_data(relative: str) -> Path:
+    """Path of a real data file under ../shared/data; skip the test when it is absent.
+
+    With GARRT_REQUIRE_DATA=1 (set by CI) a missing file fails the test instead, so a run
+    can never pass by skipping the tests on real data.
+    """
+    path = SHARED_DATA / relative
+    if path.exists():
+        return path
+    reason = f"real data not found: {path} (see README: tests on real data read ../shared/data)"
+    if os.environ.get("GARRT_REQUIRE_DATA") == "1":
+        pytest.fail(reason)
+    pytest.skip(reason)
