@@ -143,7 +143,7 @@ class LosController:
             desired_course=course,
             target_index=self._list_index[self._target],
             waypoints_reached=self._list_index[self._target] + (1 if self._finished else 0),
-            cross_track_error=cross_track,
+            cross_track_error=float(cross_track),
             distance_to_waypoint=to_target,
             distance_remaining=0.0 if self._finished else remaining,
             finished=self._finished,
