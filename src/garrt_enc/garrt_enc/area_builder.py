@@ -33,7 +33,7 @@ class BuildStats:
 
     timings_s: dict[str, float] = field(default_factory=dict)
     depth_areas_used: int = 0
-    hazards_removed: int = 0
+    obstacles_cut: int = 0  # land parts and buffered hazards that cut into the water
     vertices_unsimplified: int = 0
     vertices_simplified: int = 0
 
@@ -72,11 +72,11 @@ def build_navigable_area(
 
     region = geofilter_polygon(geofilter) if geofilter is not None else None
     depth, land, hazards = _filter(chart, required_m, region, hazard_buffer_m)
-    stats.depth_areas_used, stats.hazards_removed = len(depth), len(hazards)
+    stats.depth_areas_used = len(depth)
     clock.lap("filter")
 
     frame = _frame(origin, region, depth)
-    water = _crop(depth, land, hazards, region, frame, hazard_buffer_m)
+    water, stats.obstacles_cut = _crop(depth, land, hazards, region, frame, hazard_buffer_m)
     if water.is_empty:
         raise InputError(
             f"no navigable water at least {required_m:g} m deep is left after removing land and hazards"
@@ -163,7 +163,7 @@ def _crop(
     region: BaseGeometry | None,
     frame: LocalFrame,
     hazard_buffer_m: float,
-) -> BaseGeometry:
+) -> tuple[BaseGeometry, int]:
     """Union of the depth areas cropped to the region, minus land and buffered hazards, local metres."""
     if region is not None:
         depth = (
@@ -192,4 +192,5 @@ def _crop(
     if len(obstacles):
         water = shapely.difference(water, shapely.union_all(obstacles))
     parts = shapely.get_parts(polygonal_part(water))
-    return polygonal_part(shapely.GeometryCollection(parts[shapely.area(parts) >= MIN_PART_AREA_M2].tolist()))
+    kept = parts[shapely.area(parts) >= MIN_PART_AREA_M2]
+    return polygonal_part(shapely.GeometryCollection(kept.tolist())), len(obstacles)

@@ -30,7 +30,12 @@ class NavigableArea:
 
     @classmethod
     def from_geometry(
-        cls, geometry: BaseGeometry, frame: LocalFrame, draught_m: float = 0.0, clearance_m: float = 0.0, source: str = ""
+        cls,
+        geometry: BaseGeometry,
+        frame: LocalFrame,
+        draught_m: float = 0.0,
+        clearance_m: float = 0.0,
+        source: str = "",
     ) -> NavigableArea:
         """Triangulate a local-frame geometry into a NavigableArea."""
         geometry = shapely.make_valid(geometry) if not geometry.is_valid else geometry
