@@ -1,0 +1,13 @@
+# Crossing (COLREGs rule 15) in Chesapeake Bay off Cove Point (NOAA ENC US4MD81M): a westbound ship
+# crosses from the own ship's starboard side; the own ship gives way and passes astern of it.
+name: chesapeake_crossing
+chart:
+  cells: [../../shared/data/enc/US4MD81M/US4MD81M.000]
+  clearance_m: 0.5
+  simplify_m: 10
+own_ship: {lat: 38.69997, lon: -76.44090, course_deg: 0, speed_kn: 12, length_m: 180,
+           draught_m: 9.5, turning_radius_m: 500}
+goal: {lat: 38.80807, lon: -76.44103}
+targets:
+  - {mmsi: 219000003, lat: 38.73151, lon: -76.41794, course_deg: 270, speed_kn: 8, length_m: 150}
+planner: {w1: 1.0, w2: 1.0, time_budget_s: 1.0, max_iterations: 20000, step_m: 300, seed: 1}

@@ -1,0 +1,14 @@
+# Overtaking (COLREGs rule 13) in the deep channel of Chesapeake Bay off Cove Point (NOAA ENC US4MD81M).
+# A deep-draught ship northbound at 14 kn comes up from astern of a slower ship on the same course and
+# overtakes it on either side, keeping out of its comfort zone. Navigable: DRVAL1 >= 9.5 + 0.5 m.
+name: chesapeake_overtaking
+chart:
+  cells: [../../shared/data/enc/US4MD81M/US4MD81M.000]
+  clearance_m: 0.5
+  simplify_m: 10
+own_ship: {lat: 38.69096, lon: -76.44089, course_deg: 0, speed_kn: 14, length_m: 180,
+           draught_m: 9.5, turning_radius_m: 500}
+goal: {lat: 38.80807, lon: -76.43527}
+targets:
+  - {mmsi: 219000002, lat: 38.71348, lon: -76.44034, course_deg: 0, speed_kn: 6, length_m: 150}
+planner: {w1: 1.0, w2: 1.0, time_budget_s: 1.0, max_iterations: 20000, step_m: 300, seed: 1}

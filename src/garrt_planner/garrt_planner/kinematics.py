@@ -1,0 +1,121 @@
+"""Vessel states, constant-velocity motion, CPA/TCPA and time along a path.
+
+Courses are radians clockwise from north; positions are metres (east, north) in the local frame.
+A target's body frame has x along its course ("ahead") and y to its starboard side.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+
+@dataclass(frozen=True)
+class Vessel:
+    """A vessel at time 0 moving at constant course and speed."""
+
+    east: float
+    north: float
+    course: float  # [rad] clockwise from north
+    speed: float  # [m/s]
+    length: float  # [m] length overall
+    mmsi: int = 0
+
+    @property
+    def position(self) -> np.ndarray:
+        return np.array([self.east, self.north])
+
+    @property
+    def velocity(self) -> np.ndarray:
+        """[east, north] velocity, m/s."""
+        return self.speed * np.array([math.sin(self.course), math.cos(self.course)])
+
+    def position_at(self, t: np.ndarray | float) -> np.ndarray:
+        """(..., 2) positions at times t [s] (broadcast over t)."""
+        t = np.asarray(t, float)[..., None]
+        return self.position + t * self.velocity
+
+
+@dataclass(frozen=True)
+class OwnShip(Vessel):
+    """The own ship: a vessel with a draught and a minimum turning radius."""
+
+    draught: float = 0.0  # [m]
+    turning_radius: float = 0.0  # [m]
+
+
+def cpa_tcpa(own: Vessel, target: Vessel) -> tuple[float, float]:
+    """Distance at and time to the closest point of approach, both on constant velocities.
+
+    Without relative motion the distance never changes: DCPA is the current distance, TCPA 0.
+    A negative TCPA means the closest point lies in the past (the vessels are opening).
+    """
+    r = target.position - own.position
+    v = target.velocity - own.velocity
+    vv = float(v @ v)
+    tcpa = 0.0 if vv < 1e-12 else -float(r @ v) / vv
+    return float(np.linalg.norm(r + tcpa * v)), tcpa
+
+
+def bearing(from_east: float, from_north: float, to_east: float, to_north: float) -> float:
+    """True bearing [rad, 0..2pi) from one point to another, clockwise from north."""
+    return math.atan2(to_east - from_east, to_north - from_north) % (2.0 * math.pi)
+
+
+def wrap_angle(angle: np.ndarray | float) -> np.ndarray | float:
+    """Angle wrapped to [-pi, pi)."""
+    return (np.asarray(angle) + np.pi) % (2.0 * np.pi) - np.pi
+
+
+def headings(starts: np.ndarray, ends: np.ndarray) -> np.ndarray:
+    """Course [rad] of each segment, clockwise from north."""
+    d = np.atleast_2d(ends) - np.atleast_2d(starts)
+    return np.arctan2(d[:, 0], d[:, 1])
+
+
+def arrival_times(points: np.ndarray, speed: float) -> np.ndarray:
+    """Time [s] at each vertex of a polyline sailed at constant speed from the first vertex at t = 0."""
+    legs = np.linalg.norm(np.diff(points, axis=0), axis=1)
+    return np.concatenate([[0.0], np.cumsum(legs)]) / speed
+
+
+class TargetSet:
+    """Targets stacked for vectorised tests: the own ship's motion in every target's body frame."""
+
+    def __init__(self, targets: list[Vessel]) -> None:
+        self.targets = list(targets)
+        m = len(self.targets)
+        self.position = np.array([t.position for t in self.targets]).reshape(m, 2)
+        self.velocity = np.array([t.velocity for t in self.targets]).reshape(m, 2)
+        course = np.array([t.course for t in self.targets])
+        ahead = np.column_stack([np.sin(course), np.cos(course)])
+        starboard = np.column_stack([ahead[:, 1], -ahead[:, 0]])
+        self.basis = np.stack([ahead, starboard], axis=2)  # (m, 2, 2): world -> [ahead, starboard]
+
+    def __len__(self) -> int:
+        return len(self.targets)
+
+    def body_motion(
+        self, starts: np.ndarray, ends: np.ndarray, t0: np.ndarray, t1: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """The own ship relative to each target along each edge, in the target's body frame.
+
+        The own ship sails each edge from `starts` at t0 to `ends` at t1 on a straight line and each
+        target moves at constant velocity, so the relative position is linear too: r(s) = A + s B,
+        s in [0, 1]. Returns A and B as (targets, edges, 2) arrays of [ahead, starboard] metres.
+        """
+        t0, t1 = np.asarray(t0, float), np.asarray(t1, float)
+        a_world = starts[None] - self.position[:, None] - t0[None, :, None] * self.velocity[:, None]
+        b_world = (ends - starts)[None] - (t1 - t0)[None, :, None] * self.velocity[:, None]
+        return a_world @ self.basis, b_world @ self.basis
+
+    def body_points(self, points: np.ndarray, times: np.ndarray) -> np.ndarray:
+        """Own-ship positions at their times in each target's body frame, (targets, points, 2)."""
+        rel = (
+            points[None]
+            - self.position[:, None]
+            - np.asarray(times, float)[None, :, None] * self.velocity[:, None]
+        )
+        return rel @ self.basis
