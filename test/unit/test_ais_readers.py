@@ -8,9 +8,9 @@ import sys
 
 import numpy as np
 import pytest
-from data_paths import shared_data
 from pyais.encode import encode_dict
 
+from data_paths import shared_data
 from garrt_ais_sim.ais_nmea import tag_block_prefix
 from garrt_ais_sim.ais_parquet import write_parquet
 from garrt_ais_sim.ais_readers import ais_format_of, read_ais

@@ -4,10 +4,10 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from data_paths import shared_data
 from scipy import linalg
 from scipy.stats import gaussian_kde
 
+from data_paths import shared_data
 from garrt_ais_sim.ais_readers import read_ais
 from garrt_ais_sim.ais_records import KNOT_M_S, AisRecords
 from garrt_enc.errors import InputError

@@ -154,17 +154,16 @@ def join_static(records: AisRecords, static: StaticReports) -> AisRecords:
     later; type 5 is sent only every 6 minutes). A value the position row carries itself (CSV
     formats) is kept.
     """
-    out = records.select(slice(None))
+    filled = {}
     for name, (mmsi, values) in static.latest_per_vessel().items():
-        if not len(mmsi):
-            continue
-        column = getattr(out, name)
-        unknown = np.isnan(column) if column.dtype.kind == "f" else column == 0
-        pos = np.searchsorted(mmsi, out.mmsi)
-        pos_clipped = np.minimum(pos, len(mmsi) - 1)
-        found = unknown & (mmsi[pos_clipped] == out.mmsi)
-        column[found] = values[pos_clipped[found]]
-    return out
+        column = getattr(records, name).copy()  # never write into the caller's arrays
+        if len(mmsi):
+            unknown = np.isnan(column) if column.dtype.kind == "f" else column == 0
+            pos = np.minimum(np.searchsorted(mmsi, records.mmsi), len(mmsi) - 1)
+            found = unknown & (mmsi[pos] == records.mmsi)
+            column[found] = values[pos[found]]
+        filled[name] = column
+    return AisRecords(**{**records.columns(), **filled})
 
 
 @dataclass

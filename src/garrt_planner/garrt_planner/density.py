@@ -221,6 +221,22 @@ def smooth(
     return fftconvolve(counts, kernel, mode="same")
 
 
+def padded_spec(spec: GridSpec, bandwidth: tuple[float, float], cut_sigma: float) -> GridSpec:
+    """The grid binned before smoothing: `spec` plus the kernel's reach (and one cell) on every side."""
+    pad_rows, pad_cols = kernel_pad(bandwidth, spec.resolution, cut_sigma)
+    return spec.padded(pad_rows + 1, pad_cols + 1)
+
+
+def density_from_counts(
+    counts: np.ndarray, spec: GridSpec, n: int, bandwidth: tuple[float, float], cut_sigma: float
+) -> np.ndarray:
+    """Smooth counts binned on padded_spec(spec, ...) and crop them to a density [1/m^2] on `spec`."""
+    smoothed = smooth(counts, bandwidth, spec.resolution, cut_sigma)
+    pad_rows, pad_cols = (p + 1 for p in kernel_pad(bandwidth, spec.resolution, cut_sigma))
+    inner = smoothed[pad_rows : pad_rows + spec.rows, pad_cols : pad_cols + spec.cols]
+    return np.maximum(inner, 0.0) / (max(n, 1) * spec.resolution**2)  # FFT round-off can dip below 0
+
+
 def kde_grid(
     east: np.ndarray,
     north: np.ndarray,
@@ -233,21 +249,8 @@ def kde_grid(
     The grid is padded by the kernel's reach so that positions just outside it still add their
     tails inside it. Needs resolution <= bandwidth so that the sampled kernel keeps its shape.
     """
-    pad_rows, pad_cols = kernel_pad(bandwidth, spec.resolution, cut_sigma)
-    padded = spec.padded(pad_rows + 1, pad_cols + 1)
-    counts = linear_binning(east, north, padded)
-    return crop_density(
-        smooth(counts, bandwidth, spec.resolution, cut_sigma), spec, len(east), bandwidth, cut_sigma
-    )
-
-
-def crop_density(
-    smoothed: np.ndarray, spec: GridSpec, n: int, bandwidth: tuple[float, float], cut_sigma: float
-) -> np.ndarray:
-    """The unpadded part of a smoothed padded grid, scaled to a density in 1/m^2."""
-    pad_rows, pad_cols = (p + 1 for p in kernel_pad(bandwidth, spec.resolution, cut_sigma))
-    inner = smoothed[pad_rows : pad_rows + spec.rows, pad_cols : pad_cols + spec.cols]
-    return np.maximum(inner, 0.0) / (max(n, 1) * spec.resolution**2)  # FFT round-off can dip below 0
+    counts = linear_binning(east, north, padded_spec(spec, bandwidth, cut_sigma))
+    return density_from_counts(counts, spec, len(east), bandwidth, cut_sigma)
 
 
 def frame_for(params: DensityParams) -> LocalFrame:
@@ -323,27 +326,35 @@ def make_grid(
     )
 
 
+def kept_positions(
+    records: AisRecords, params: DensityParams, frame: LocalFrame
+) -> tuple[np.ndarray, np.ndarray, dict]:
+    """(east, north) in the frame of the positions in N_D, and the filter counts."""
+    kept = filter_records(
+        records, params.bbox_deg, (params.sog_min_m_s, params.sog_max_m_s), params.min_draught_m
+    )
+    east, north = frame.to_local(kept.records.lon, kept.records.lat)
+    return east, north, kept.counts
+
+
 def build_density_grid(records: AisRecords, params: DensityParams) -> tuple[DensityGrid, dict]:
     """N_D from the records, then its normalised KDE grid. Returns (grid, report with counts, timings)."""
     timings = {}
     start = time.perf_counter()
-    kept = filter_records(
-        records, params.bbox_deg, (params.sog_min_m_s, params.sog_max_m_s), params.min_draught_m
-    )
-    if len(kept.records) == 0:
-        raise InputError(
-            f"no AIS positions left after filtering (counts {kept.counts}): check --bbox, SOG, draught"
-        )
     frame = frame_for(params)
-    east, north = frame.to_local(kept.records.lon, kept.records.lat)
+    east, north, counts = kept_positions(records, params, frame)
+    if len(east) == 0:
+        raise InputError(
+            f"no AIS positions left after filtering (counts {counts}): check --bbox, SOG, draught"
+        )
     timings["filter_project"] = time.perf_counter() - start
     bandwidth = resolve_bandwidth(params, east, north)
     spec = grid_spec_for(params, frame)
     start = time.perf_counter()
     density = kde_grid(east, north, spec, bandwidth, params.cut_sigma)
     timings["kde"] = time.perf_counter() - start
-    grid = make_grid(density, spec, frame, bandwidth, params, len(kept.records), {"kept": kept.counts})
-    return grid, {"kept": kept.counts, "timings_s": timings}
+    grid = make_grid(density, spec, frame, bandwidth, params, len(east), {"kept": counts})
+    return grid, {"kept": counts, "timings_s": timings}
 
 
 def build_density_grid_from_files(

@@ -1,0 +1,54 @@
+"""`garrt density` end to end on the real DMA sample: JSON, grid file, Fig. 3 plot, refusals."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+from conftest import shared_data
+
+from garrt_planner.cli import main
+from garrt_planner.density_grid import DensityGrid
+
+DMA_SAMPLE = "ais/dma_ais-sample_20131112_1200-1205.nmea.gz"
+DANISH_WATERS = ["9", "54", "13", "58"]
+
+
+def test_density_cli_writes_grid_plot_and_one_json(tmp_path, capsys):
+    out, plot = tmp_path / "grid.npz", tmp_path / "fig3.png"
+    argv = ["density", str(shared_data(DMA_SAMPLE)), "--bbox", *DANISH_WATERS, "--min-draught", "6",
+            "--bandwidth", "2000", "3000", "--resolution", "500", "--out", str(out), "--plot", str(plot)]  # fmt: skip
+    assert main(argv) == 0
+    result = json.loads(capsys.readouterr().out)
+    assert result["messages"] == 26_077 and result["positions"] == 24_688 and result["vessels"] == 1_438
+    assert result["kept"]["in_region"] == 17_401 and result["kept"]["draught_at_least_min"] == 95
+    assert result["bandwidth_m"] == [2000.0, 3000.0] and set(result["timings_s"]) >= {"read", "kde", "plot"}
+    grid = DensityGrid.load_npz(out)
+    assert list(grid.values.shape) == result["grid_shape"] and grid.min_draught_m == 6.0
+    assert grid.positions == 95 and grid.values.max() == pytest.approx(1.0)
+    assert plot.stat().st_size > 20_000
+
+
+def test_density_cli_refuses_to_overwrite_its_input_and_reports_bad_input(tmp_path, capsys):
+    source = tmp_path / "ais.nmea"
+    source.write_bytes(shared_data("ais/dma_538004030_drift_1.nmea").read_bytes())
+    before = source.read_bytes()
+    assert main(["density", str(source), "--bbox", "11", "56", "13", "58", "--out", str(source)]) == 2
+    assert "refusing to overwrite" in capsys.readouterr().err and source.read_bytes() == before
+    assert main(["density", str(source), "--bbox", "0", "0", "1", "1", "--out", str(tmp_path / "g.npz")]) == 2
+    assert "no AIS positions left" in capsys.readouterr().err
+    assert main(["density", str(source), "--bbox", "11", "56", "13", "58", "--bandwidth", "wide",
+                 "--out", str(tmp_path / "g.npz")]) == 2  # fmt: skip
+    assert "--bandwidth" in capsys.readouterr().err
+
+
+def test_density_cli_selector_bandwidth(tmp_path, capsys):
+    out = tmp_path / "grid.npz"
+    argv = ["density", str(shared_data("ais/dma_538004030_drift_1.nmea")), "--bbox", "11.25", "57.7", "11.45", "57.9",
+            "--bandwidth", "scott", "--resolution", "20", "--out", str(out)]  # fmt: skip
+    assert main(argv) == 0
+    result = json.loads(capsys.readouterr().out)
+    h_north, h_east = result["bandwidth_m"]
+    # 5,029 positions drifting over about 5 x 8 km: Scott's rule gives a few hundred metres
+    assert 100 < h_north < 2000 and 100 < h_east < 2000 and np.isfinite([h_north, h_east]).all()

@@ -1,0 +1,74 @@
+"""The dask engine on a real two-process LocalCluster on loopback against the single-process grid."""
+
+from __future__ import annotations
+
+import gzip
+import json
+
+import numpy as np
+import pytest
+from conftest import shared_data
+
+from garrt_ais_sim.ais_parquet import write_parquet
+from garrt_ais_sim.ais_readers import read_ais
+from garrt_planner.cli import main
+from garrt_planner.density import DensityParams, build_density_grid_from_files
+from garrt_planner.density_dask import build_density_grids_dask
+from garrt_planner.density_grid import DensityGrid
+
+DANISH_WATERS = (9.0, 54.0, 13.0, 58.0)
+
+
+@pytest.fixture(scope="module")
+def cluster_address():
+    distributed = pytest.importorskip("dask.distributed")
+    with distributed.LocalCluster(
+        n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1", dashboard_address=None
+    ) as cluster:
+        yield cluster.scheduler_address
+
+
+@pytest.fixture
+def split_inputs(tmp_path):
+    """The DMA sample cut into three NMEA files (a vessel's type 5 and its positions may land in
+    different files), the drift file as Parquet and the MarineCadastre CSV."""
+    lines = gzip.decompress(
+        shared_data("ais/dma_ais-sample_20131112_1200-1205.nmea.gz").read_bytes()
+    ).splitlines()
+    cuts = [0, len(lines) // 3 // 3 * 3, 2 * len(lines) // 3 // 3 * 3, len(lines)]  # whole 3-line groups
+    paths = []
+    for i in range(3):
+        path = tmp_path / f"part{i}.nmea"
+        path.write_bytes(b"\n".join(lines[cuts[i] : cuts[i + 1]]) + b"\n")
+        paths.append(path)
+    drift, _ = read_ais([shared_data("ais/dma_538004030_drift_1.nmea")])
+    write_parquet(drift, tmp_path / "drift.parquet")
+    return paths + [tmp_path / "drift.parquet", shared_data("ais/marinecadastre_sample_20230111.csv")]
+
+
+def test_dask_grid_equals_the_single_process_grid(cluster_address, split_inputs):
+    variants = [
+        DensityParams(DANISH_WATERS, bandwidth_m=2000.0, resolution_m=500.0, min_draught_m=d) for d in (0, 5)
+    ]
+    grids, report = build_density_grids_dask(split_inputs, variants, scheduler=cluster_address)
+    for params, grid, kept in zip(variants, grids, report["kept"], strict=True):
+        single, single_report = build_density_grid_from_files(split_inputs, params)
+        assert kept == single_report["kept"] and grid.positions == single.positions
+        np.testing.assert_allclose(grid.values, single.values, rtol=0, atol=1e-6)
+    # the static join spans the files: as many deep positions as from the one unsplit file
+    assert report["kept"][1]["draught_at_least_min"] == 95 + 5_029
+    assert report["summary"]["messages"] == 26_077 + 5_029 + 1_000
+
+
+def test_dask_engine_from_the_command_line(cluster_address, split_inputs, tmp_path, capsys):
+    out = tmp_path / "grid.npz"
+    argv = ["density", *map(str, split_inputs), "--bbox", *map(str, DANISH_WATERS), "--bandwidth", "2000",
+            "--resolution", "500", "--out", str(out), "--engine", "dask", "--scheduler", cluster_address]  # fmt: skip
+    assert main(argv) == 0
+    result = json.loads(capsys.readouterr().out)
+    assert (
+        result["engine"] == "dask"
+        and result["kept"]["draught_at_least_min"] == DensityGrid.load_npz(out).positions
+    )
+    assert main([*argv[:-4], "--engine", "dask", "--bandwidth", "scott"]) == 2
+    assert "selector" in capsys.readouterr().err
