@@ -65,15 +65,19 @@ class BagWriter:
         """Register a topic of msgtype (e.g. garrt_msgs/msg/AisReport) before writing to it."""
         if topic in self._connections:
             raise ValueError(f"topic {topic} was already added to {self.path}")
-        if msgtype not in self.store.fielddefs:
-            raise InputError(
-                f"message type {msgtype} of topic {topic} is unknown: only ROS 2 Jazzy standard "
-                "types and garrt_msgs can be written"
-            )
+        self.type_hash(msgtype)  # refuses unknown types
         self._connections[topic] = self._writer.add_connection(
             topic, msgtype, typestore=self.store, offered_qos_profiles=list(offered_qos)
         )
         self.counts[topic] = 0
+
+    def type_hash(self, msgtype: str) -> str:
+        """The RIHS01 hash the bag records for msgtype, from the definitions known here."""
+        if msgtype not in self.store.fielddefs:
+            raise InputError(
+                f"message type {msgtype} is unknown: only ROS 2 Jazzy standard types and garrt_msgs can be written"
+            )
+        return self.store.hash_rihs01(msgtype)
 
     def has_topic(self, topic: str) -> bool:
         return topic in self._connections

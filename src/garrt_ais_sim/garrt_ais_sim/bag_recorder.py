@@ -20,6 +20,7 @@ from functools import partial
 from pathlib import Path
 
 import rclpy
+from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 from rclpy.signals import SignalHandlerOptions
@@ -84,6 +85,17 @@ def absolute_topic(topic: str) -> str:
     return topic if topic.startswith("/") else "/" + topic
 
 
+def _check_type_hash(expected: str, publishers) -> None:
+    """Refuse publishers whose type definition differs from the one the bag would record."""
+    offered = {str(info.topic_type_hash) for info in publishers}
+    differing = sorted(h for h in offered if h.startswith("RIHS01_") and h != expected)
+    if differing:
+        raise ValueError(
+            f"publishers offer type hash {', '.join(differing)} but the definition here hashes to {expected} "
+            "(are the message packages from the same build?)"
+        )
+
+
 class BagRecorder:
     """Subscribes to the wanted topics once they are in the graph and writes what arrives."""
 
@@ -121,6 +133,7 @@ class BagRecorder:
             offered = [info.qos_profile for info in publishers]
             try:
                 cls = message_class(types[0])
+                _check_type_hash(self._writer.type_hash(types[0]), publishers)
                 self._writer.add_topic(topic, types[0], [to_bag_qos(p) for p in offered])
             except ValueError as error:  # InputError included
                 self._fail(topic, str(error))
@@ -175,7 +188,7 @@ def record(
                     print(f"recording {topic}", file=sys.stderr)
                 next_discovery = time.monotonic() + DISCOVERY_PERIOD_S
             rclpy.spin_once(node, timeout_sec=SPIN_TIMEOUT_S)
-    except KeyboardInterrupt:
+    except (KeyboardInterrupt, ExternalShutdownException):  # SIGTERM, SIGINT: rclpy shut down
         pass
     finally:
         if recorder is not None:

@@ -1,7 +1,7 @@
 """Own-ship manoeuvring model and constant-velocity propagation of targets.
 
 The own ship follows a first-order Nomoto model (Nomoto et al. 1957; Fossen 2011, Handbook of Marine
-Craft Hydrodynamics and Motion Control, sec. 7.2):
+Craft Hydrodynamics and Motion Control, ch. 7):
 
     T dr/dt + r = K delta,      |delta| <= delta_max
 
