@@ -100,6 +100,21 @@ def test_geojson_depth_polygons_with_a_named_depth_attribute(tmp_path):
         read_charts(path)
 
 
+def test_non_numeric_depth_is_refused(tmp_path):
+    path = _geojson(tmp_path / "text.geojson", [_square(10.0, 55.0, 0.01, DRVAL1="deep")])
+    with pytest.raises(InputError, match="attribute DRVAL1 is not numeric"):
+        read_charts(path)
+
+
+def test_null_depth_is_unknown(tmp_path):
+    path = _geojson(
+        tmp_path / "null.geojson",
+        [_square(10.0, 55.0, 0.01, DRVAL1=None), _square(10.1, 55.0, 0.01, DRVAL1=7)],
+    )
+    chart = read_charts(path)
+    assert np.isnan(chart.drval1[0]) and chart.drval1[1] == 7.0
+
+
 def test_invalid_geojson_polygon_is_refused(tmp_path):
     bowtie = {
         "type": "Feature",

@@ -131,11 +131,18 @@ class _LayerReader:
                 )
             attribute = None  # a hazard without VALSOU: its depth is unknown
         geometries = shapely.from_wkb(wkb) if wkb is not None else np.array([], dtype=object)
-        value = (
-            np.asarray(values[fields.index(attribute)], dtype=float)
-            if attribute is not None
-            else np.full(len(geometries), np.nan)
-        )
+        value = np.full(len(geometries), np.nan)
+        if attribute is not None:
+            try:  # nulls arrive as None in object columns: unknown depth
+                column = values[fields.index(attribute)]
+                value = np.array(
+                    [np.nan if v is None else v for v in column] if column.dtype == object else column,
+                    dtype=float,
+                )
+            except (TypeError, ValueError) as error:
+                raise InputError(
+                    f"{self.path}: layer {layer} attribute {attribute} is not numeric ({error})"
+                ) from error
         present = ~shapely.is_missing(geometries) & ~shapely.is_empty(geometries)
         geometries = self._valid(self._to_wgs84(geometries[present], meta.get("crs")), layer)
         geometries, index = shapely.get_parts(geometries, return_index=True)
