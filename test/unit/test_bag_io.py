@@ -244,3 +244,27 @@ def test_undecodable_and_positionless_reports_are_counted_not_fatal(tmp_path: Pa
         writer.write_message("/ais/reports", 3, no_position)
     records, summary = read_ais_bag(bag)
     assert len(records) == 1 and summary.messages == 3 and summary.garbled == 1 and summary.no_position == 1
+
+
+def test_simulated_traffic_reports_go_into_a_bag_as_they_are(tmp_path: Path) -> None:
+    from garrt_ais_sim.traffic_scenario import TargetSpec, TrafficScenario, records_from_reports
+    from garrt_enc.local_frame import LocalFrame
+
+    targets = [
+        TargetSpec(219000001, 0.0, 0.0, 1.0, 5.0, 120.0),
+        TargetSpec(219000002, 500.0, 0.0, 4.0, 12.0, 200.0),
+    ]
+    traffic = TrafficScenario(targets, LocalFrame(55.0, 11.0), start_time=T0, seed=2, position_noise_m=5.0)
+    reports = [r for _ in range(120) for r in traffic.step(1.0)]
+    write_ais_bag(reports, tmp_path / "sim", storage="sqlite3")
+    back, _ = read_ais_bag(tmp_path / "sim")
+    _assert_same_records(records_from_reports(reports), back)
+
+
+def test_a_failed_write_leaves_no_partial_bag(tmp_path: Path) -> None:
+    bag = tmp_path / "partial"
+    with pytest.raises(ValueError, match="topic /not_added was not added"), BagWriter(bag) as writer:
+        writer.add_topic("/chatter", "std_msgs/msg/String")
+        writer.write("/chatter", 1, b"\x00\x01\x00\x00\x01\x00\x00\x00\x00\x00\x00\x00")
+        writer.write("/not_added", 2, b"")
+    assert not bag.exists()

@@ -9,6 +9,7 @@ each message are the report's own AIS time.
 from __future__ import annotations
 
 import dataclasses
+import shutil
 from collections.abc import Iterable, Iterator, Sequence
 from datetime import UTC, datetime
 from pathlib import Path
@@ -43,7 +44,7 @@ class BagWriter:
 
     Topics are added with their type name ("pkg/msg/Name") and the QoS profiles their publishers
     offered (recorded in metadata.yaml as a Jazzy recorder does). Use as a context manager, or call
-    close(); on an exception inside the `with` block the partial bag is closed without metadata.
+    close(); an exception inside the `with` block removes the incomplete bag.
     """
 
     def __init__(self, path: str | Path, storage: str = "mcap") -> None:
@@ -84,11 +85,16 @@ class BagWriter:
 
     def write(self, topic: str, timestamp_ns: int, raw: bytes | memoryview) -> None:
         """Write one serialized message received (or sent) at timestamp_ns [ns since the epoch]."""
-        self._writer.write(self._connections[topic], int(timestamp_ns), raw)
+        connection = self._connections.get(topic)
+        if connection is None:
+            raise ValueError(f"topic {topic} was not added to {self.path}")
+        self._writer.write(connection, int(timestamp_ns), raw)
         self.counts[topic] += 1
 
     def write_message(self, topic: str, timestamp_ns: int, message: object) -> None:
         """Serialize a rosbags message object of the topic's type and write it."""
+        if topic not in self._connections:
+            raise ValueError(f"topic {topic} was not added to {self.path}")
         msgtype = self._connections[topic].msgtype
         self.write(topic, timestamp_ns, self.store.serialize_cdr(message, msgtype))
 
@@ -98,7 +104,9 @@ class BagWriter:
             self._writer.close()
 
     def abort(self) -> None:
+        """Drop the bag: this writer created its directory, so nothing else is removed."""
         self._writer.abort()
+        shutil.rmtree(self.path, ignore_errors=True)
 
     def __enter__(self) -> BagWriter:
         return self
