@@ -105,7 +105,7 @@ def test_typestore_hashes_equal_the_ones_rosidl_generated() -> None:
         pytest.skip("no rosidl-generated type hashes installed here")
     store = ros_types.typestore()
     for type_name, hash_string in generated.items():
-        assert store.hash_rihs01(type_name) == hash_string, type_name
+        assert store.hash_rihs01(type_name) == hash_string, f"{type_name} (an install older than the .msg?)"
 
 
 def test_typestore_knows_every_garrt_message() -> None:
