@@ -9,7 +9,7 @@ from conftest import shared_data
 from pyogrio import raw
 from pyproj import Transformer
 
-from garrt_enc.area_builder import build_navigable_area
+from garrt_enc.area_builder import build_navigable_area, union_of_tiles
 from garrt_enc.chart_reader import read_charts
 from garrt_enc.errors import InputError
 from garrt_enc.local_frame import LocalFrame
@@ -69,13 +69,21 @@ def _expected_water(independent, required_m, frame, box=None):
     return shapely.transform(water, lambda xy: np.column_stack(to_local.transform(xy[:, 0], xy[:, 1])))
 
 
-@pytest.mark.parametrize("draught_m", DRAUGHTS_M)
+@pytest.mark.parametrize("draught_m", (0.5, *DRAUGHTS_M))  # 0.5 m: the dredged areas count too
 def test_area_equals_an_independent_union(chart, independent, draught_m):
     area, stats = build_navigable_area(chart, draught_m, hazard_buffer_m=0.0)
     expected = _expected_water(independent, draught_m, area.frame)
     assert area.area_m2 == pytest.approx(expected.area, rel=1e-6)
     assert shapely.symmetric_difference(area.geometry, expected).area < 1e-6 * expected.area
     assert stats.depth_areas_used == int((independent["drval1"] >= draught_m).sum())
+
+
+def test_overlapping_polygons_take_the_full_union():
+    tiles = np.array([shapely.box(0, 0, 2, 2), shapely.box(2, 0, 4, 2)])  # shared edge: coverage union
+    assert union_of_tiles(tiles).equals(shapely.box(0, 0, 4, 2))
+    overlapping = np.array([shapely.box(0, 0, 3, 2), shapely.box(2, 0, 4, 2), shapely.box(1, 0.5, 1.5, 1)])
+    union = union_of_tiles(overlapping)
+    assert union.is_valid and union.equals(shapely.box(0, 0, 4, 2))
 
 
 def test_deep_water_matches_the_chart_notes(chart):

@@ -23,7 +23,8 @@ from garrt_enc.simplification import polygonal_part, simplify_inside
 
 DEFAULT_HAZARD_BUFFER_M = 20.0  # keep-off distance around point hazards and their outlines
 HAZARD_QUAD_SEGS = 4  # 16-gon discs: within 2 % of the radius, few vertices
-METRES_PER_DEGREE_LAT = 111_320.0  # only to widen the hazard search box, never for geometry
+METRES_PER_DEGREE_LAT = 111_320.0  # only to choose hazards near the water, never for geometry
+HAZARD_SEARCH_FACTOR = 1.1  # search a little beyond the buffer: the choice must never miss a hazard
 MIN_PART_AREA_M2 = 1.0  # slivers left by cropping (water lost, never added)
 
 
@@ -71,12 +72,12 @@ def build_navigable_area(
     required_m = draught_m + clearance_m
 
     region = geofilter_polygon(geofilter) if geofilter is not None else None
-    depth, land, hazards = _filter(chart, required_m, region, hazard_buffer_m)
+    depth, hazards = _filter(chart, required_m, region)
     stats.depth_areas_used = len(depth)
     clock.lap("filter")
 
     frame = _frame(origin, region, depth)
-    water, stats.obstacles_cut = _crop(depth, land, hazards, region, frame, hazard_buffer_m)
+    water, stats.obstacles_cut = _crop(depth, chart.land, hazards, region, frame, hazard_buffer_m)
     if water.is_empty:
         raise InputError(
             f"no navigable water at least {required_m:g} m deep is left after removing land and hazards"
@@ -109,9 +110,9 @@ class _StageClock:
 
 
 def _filter(
-    chart: ChartData, required_m: float, region: BaseGeometry | None, hazard_buffer_m: float
-) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Depth areas deep enough, land and dangerous hazards, all in or near the region (lon/lat)."""
+    chart: ChartData, required_m: float, region: BaseGeometry | None
+) -> tuple[np.ndarray, np.ndarray]:
+    """Depth areas in the region deep enough, and the hazards dangerous at that depth (lon/lat)."""
     depth = chart.depth_areas
     if region is not None:
         if not shapely.intersects(shapely.box(*chart.bounds), region):
@@ -131,14 +132,8 @@ def _filter(
             f"{'geofilter' if region is not None else 'chart'}; deepest DRVAL1 there is "
             f"{np.nanmax(chart.drval1[in_region], initial=-np.inf):g} m"
         )
-    depth = depth[deep]
-    near = shapely.box(*shapely.total_bounds(depth))
-    margin_deg = 2.0 * hazard_buffer_m / (METRES_PER_DEGREE_LAT * np.cos(np.radians(near.centroid.y)))
-    near = near.buffer(margin_deg, join_style="mitre")
-    land = chart.land[shapely.intersects(near, chart.land)]
     dangerous = ~(chart.valsou >= required_m)  # unknown soundings count as dangerous
-    hazards = chart.hazards[dangerous & shapely.intersects(near, chart.hazards)]
-    return depth, land, hazards
+    return depth[deep], chart.hazards[dangerous]
 
 
 def _frame(
@@ -156,6 +151,21 @@ def _frame(
     return LocalFrame(0.5 * (lat_min + lat_max), 0.5 * (lon_min + lon_max))
 
 
+def union_of_tiles(polygons: np.ndarray) -> BaseGeometry:
+    """Union of polygons that should tile without overlap (S-57's skin of the earth), fast.
+
+    The coverage union only dissolves shared edges; it is accepted when its result is valid and has
+    the summed area of the inputs, which overlapping inputs cannot give. Otherwise: the full union.
+    """
+    try:
+        union = shapely.coverage_union_all(polygons)
+        if union.is_valid and np.isclose(union.area, shapely.area(polygons).sum(), rtol=1e-9, atol=0.0):
+            return union
+    except shapely.errors.GEOSException:
+        pass
+    return shapely.union_all(polygons)
+
+
 def _crop(
     depth: np.ndarray,
     land: np.ndarray,
@@ -164,28 +174,36 @@ def _crop(
     frame: LocalFrame,
     hazard_buffer_m: float,
 ) -> tuple[BaseGeometry, int]:
-    """Union of the depth areas cropped to the region, minus land and buffered hazards, local metres."""
+    """Union of the depth areas cropped to the region, minus land and buffered hazards, local metres.
+
+    The union and the choice of obstacles near it happen in lon/lat, so only the water and the few
+    obstacles that touch it are projected (projection dominates this stage).
+    """
     if region is not None:
         depth = (
             shapely.clip_by_rect(depth, *region.bounds)
             if is_box(region)
             else shapely.intersection(depth, region)
         )
-    water = shapely.union_all(frame.geometry_to_local(depth[~shapely.is_empty(depth)]))
-    land = frame.geometry_to_local(land)
+    water = union_of_tiles(depth[~shapely.is_empty(depth)])
+    shapely.prepare(water)
     is_area = shapely.get_type_id(land) == shapely.GeometryType.POLYGON
-    obstacles = [land[is_area]]
+    obstacles = [frame.geometry_to_local(land[is_area & shapely.intersects(water, land)])]
     if hazard_buffer_m > 0.0:  # land points and lines are islets and coastline: keep off them too
-        grown = shapely.buffer(
-            np.concatenate([land[~is_area], frame.geometry_to_local(hazards)]),
-            hazard_buffer_m,
-            quad_segs=HAZARD_QUAD_SEGS,
+        # metres -> degrees of longitude, the larger of the two, at the water's highest latitude
+        lat_deg = np.max(np.abs(np.asarray(water.bounds)[[1, 3]]))
+        margin_deg = (
+            HAZARD_SEARCH_FACTOR * hazard_buffer_m / (METRES_PER_DEGREE_LAT * np.cos(np.radians(lat_deg)))
         )
-        obstacles.append(grown)
-    else:
+        points = np.concatenate([land[~is_area], hazards])
+        near = points[shapely.dwithin(water, points, margin_deg)]
         obstacles.append(
-            frame.geometry_to_local(hazards[shapely.get_type_id(hazards) == shapely.GeometryType.POLYGON])
+            shapely.buffer(frame.geometry_to_local(near), hazard_buffer_m, quad_segs=HAZARD_QUAD_SEGS)
         )
+    else:
+        areas = hazards[shapely.get_type_id(hazards) == shapely.GeometryType.POLYGON]
+        obstacles.append(frame.geometry_to_local(areas[shapely.intersects(water, areas)]))
+    water = frame.geometry_to_local(water)
     obstacles = np.concatenate(obstacles)
     shapely.prepare(water)
     obstacles = obstacles[shapely.intersects(water, obstacles)]
