@@ -57,7 +57,7 @@ def plot_draught_densities(
         if chart is not None:
             _chart_layers(ax, chart, frame, region, -np.inf)
         east, north = positions_east_north
-        ax.plot(east, north, ".", markersize=1.0, color="#08306b", alpha=0.5)
+        ax.plot(east, north, ".", markersize=1.0, color="#cb181d", alpha=0.5, zorder=3)
         ax.set_title(f"AIS positions in R and V\n{len(east):,} positions, any draught")
         format_axes_km(ax)
         ax.set_xlim(east_min, east_max)
@@ -69,7 +69,9 @@ def plot_draught_densities(
         if chart is not None:
             _chart_layers(ax, chart, frame, region, grid.min_draught_m)
         shown = np.ma.masked_less(grid.values, F_SHOWN_FROM)
-        image = ax.imshow(shown, origin="lower", extent=extent, cmap=DENSITY_CMAP, vmin=0, vmax=1, alpha=0.85)
+        image = ax.imshow(
+            shown, origin="lower", extent=extent, cmap=DENSITY_CMAP, vmin=0, vmax=1, alpha=0.85, zorder=3
+        )
         ax.set_title(
             f"F for draught >= {grid.min_draught_m:g} m\n{grid.positions:,} positions, "
             f"h north/east {grid.bandwidth_north_m:.0f}/{grid.bandwidth_east_m:.0f} m"
