@@ -156,7 +156,7 @@ def plot_chart_stages(
     draw_hazards(axes[0], chart, frame, required, region=view)
     if region is not None:
         draw_region(axes[0], region, frame)
-    axes[0].set_title("(a) chart, geofilter in black")
+    axes[0].set_title("(a) chart, geofilter in black" if region is not None else "(a) chart")
     fig.colorbar(depth, ax=axes[0], label="DRVAL1, minimum depth [m]", shrink=0.6)
 
     draw_depth_areas(axes[1], chart, frame, min_drval1_m=required, region=region, norm=norm)
@@ -173,7 +173,10 @@ def plot_chart_stages(
     land_patch = Patch(facecolor=LAND_COLOUR, label="land (LNDARE)")
     for ax in axes[:2]:
         ax.legend(handles=[land_patch, *ax.get_legend_handles_labels()[0]], loc="lower left", fontsize=8)
-    axes[2].legend(loc="lower left", fontsize=8)
+    water_patch = Patch(
+        facecolor=WATER_COLOUR, edgecolor="#2171b5", label=f"navigable, depth >= {required:g} m"
+    )
+    axes[2].legend(handles=[water_patch], loc="lower left", fontsize=8)
     crop = region if region is not None else shapely.box(*chart.bounds)
     east_min, north_min, east_max, north_max = frame.geometry_to_local(crop).bounds
     for ax in axes[1:]:
