@@ -87,7 +87,7 @@ def _rate(sampler, n: int, runs: int, rng: np.random.Generator) -> dict[str, flo
         times.append(time.perf_counter() - start)
     assert points.shape == (n, 2)
     best, median = min(times), float(np.median(times))
-    return {"median_s": median, "samples_per_s": n / median, "best_samples_per_s": n / best}
+    return {"median_s": median, "best_s": best, "samples_per_s": n / median, "best_samples_per_s": n / best}
 
 
 def bench_samplers(area) -> dict:
@@ -111,6 +111,7 @@ def bench_samplers(area) -> dict:
             "triangulation": tri,
             "rejection": rej,
             "speedup_per_valid_sample": rej["median_s"] / tri["median_s"],
+            "speedup_per_valid_sample_best": rej["best_s"] / tri["best_s"],
         }
     return result
 
@@ -159,11 +160,16 @@ def main() -> int:
             f"  {c['area_km2']:.1f} km2, area ratio {c['area_ratio']:.3f}, {c['polygons']} polygons, "
             f"{c['holes']} holes, vertices {c['vertices_unsimplified']} -> {c['vertices']}, {c['triangles']} triangles"
         )
-        print(f"  {'n':>9} {'triangulation [M/s]':>20} {'rejection [M/s]':>16} {'ratio':>7}")
+        print(
+            "  valid samples/s, median (best) of the runs; ratio = time per valid sample, rejection / triangulation"
+        )
+        print(f"  {'n':>9} {'triangulation [M/s]':>22} {'rejection [M/s]':>18} {'ratio':>14}")
         for n, s in c["samplers"]["by_n"].items():
+            tri, rej = s["triangulation"], s["rejection"]
             print(
-                f"  {int(n):>9} {s['triangulation']['samples_per_s'] / 1e6:>20.2f} "
-                f"{s['rejection']['samples_per_s'] / 1e6:>16.3f} {s['speedup_per_valid_sample']:>6.1f}x"
+                f"  {int(n):>9} {tri['samples_per_s'] / 1e6:>12.2f} ({tri['best_samples_per_s'] / 1e6:5.2f}) "
+                f"{rej['samples_per_s'] / 1e6:>10.3f} ({rej['best_samples_per_s'] / 1e6:5.3f}) "
+                f"{s['speedup_per_valid_sample']:>6.1f}x ({s['speedup_per_valid_sample_best']:.1f}x)"
             )
     out = REPO / "bench" / "results" / "chart.json"
     out.parent.mkdir(parents=True, exist_ok=True)

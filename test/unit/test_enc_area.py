@@ -6,6 +6,8 @@ import numpy as np
 import pytest
 import shapely
 from conftest import shared_data
+from hypothesis import given, settings
+from hypothesis import strategies as st
 from pyogrio import raw
 from pyproj import Transformer
 
@@ -142,6 +144,26 @@ def test_plain_douglas_peucker_would_add_water():
     inside = simplify_inside(water, 30.0)
     assert water.buffer(1e-6).covers(inside)
     assert shapely.get_num_coordinates(inside) < 0.5 * shapely.get_num_coordinates(water)
+
+
+@settings(max_examples=40, deadline=None)
+@given(
+    lobes=st.integers(3, 60),
+    jag=st.floats(0.0, 0.3),
+    holes=st.integers(0, 3),
+    tolerance_m=st.floats(0.5, 80.0),
+)
+def test_simplify_inside_stays_inside_any_jagged_area(lobes, jag, holes, tolerance_m):
+    theta = np.linspace(0.0, 2 * np.pi, 300, endpoint=False)
+    radius = 1000.0 * (1.0 + jag * np.sin(lobes * theta) + 0.5 * jag * np.sin(3 * lobes * theta + 1.0))
+    water = shapely.Polygon(np.column_stack([radius * np.cos(theta), radius * np.sin(theta)]))
+    for k in range(holes):
+        water = water.difference(
+            shapely.Point(300.0 * np.cos(2.1 * k), 300.0 * np.sin(2.1 * k)).buffer(80.0 + 40 * k)
+        )
+    simplified = simplify_inside(water, tolerance_m)
+    assert simplified.is_valid
+    assert water.buffer(1e-6).covers(simplified)
 
 
 def test_dredged_areas_are_navigable(tmp_path):
