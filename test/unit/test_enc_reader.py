@@ -100,6 +100,27 @@ def test_geojson_depth_polygons_with_a_named_depth_attribute(tmp_path):
         read_charts(path)
 
 
+def _write_layer(path, layer, polygons, fields=None):
+    fields = fields or {}
+    raw.write(
+        path, shapely.to_wkb(polygons), [np.asarray(v, float) for v in fields.values()], list(fields),
+        layer=layer, driver="GPKG", geometry_type="Polygon", crs="EPSG:4326", append=path.exists(),
+    )  # fmt: skip
+
+
+def test_geopackage_with_a_depth_layer_and_s57_named_land(tmp_path):
+    path = tmp_path / "survey.gpkg"
+    depth = [shapely.box(10.0, 55.0, 10.02, 55.01), shapely.box(10.02, 55.0, 10.04, 55.01)]
+    _write_layer(path, "survey", depth, {"depth_m": [8.0, 15.0]})
+    _write_layer(path, "LNDARE", [shapely.box(10.0, 55.01, 10.04, 55.02)])
+    chart = read_charts(path, depth_attribute="depth_m")
+    assert chart.drval1.tolist() == [8.0, 15.0] and chart.depth_layers.tolist() == ["survey", "survey"]
+    assert len(chart.land) == 1
+    _write_layer(path, "harbour", [shapely.box(10.0, 55.02, 10.01, 55.03)])  # which layer is depth now?
+    with pytest.raises(InputError, match="no depth area layer"):
+        read_charts(path, depth_attribute="depth_m")
+
+
 def test_non_numeric_depth_is_refused(tmp_path):
     path = _geojson(tmp_path / "text.geojson", [_square(10.0, 55.0, 0.01, DRVAL1="deep")])
     with pytest.raises(InputError, match="attribute DRVAL1 is not numeric"):

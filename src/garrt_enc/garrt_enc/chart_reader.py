@@ -3,8 +3,8 @@
 Every format goes through one reader: GDAL (via pyogrio) opens the file, and layers are looked up by
 their S-57 object class names: DEPARE and DRGARE (depth areas, DRVAL1), LNDARE (land), OBSTRN,
 WRECKS and UWTROC (hazards, VALSOU). S-57 cells are opened with their update files (.001, .002, ...)
-applied. A file without S-57 layer names (e.g. a GeoJSON of depth polygons) is read as depth areas
-with the depth in `depth_attribute`. Coordinates are returned in WGS84 lon/lat.
+applied. In a file without DEPARE/DRGARE (e.g. a GeoJSON of depth polygons) the one layer that is
+not land or a hazard holds the depth areas, with the depth in `depth_attribute`. Coordinates are returned in WGS84 lon/lat.
 """
 
 from __future__ import annotations
@@ -89,12 +89,14 @@ def _read_one(path: Path, depth_attribute: str) -> tuple[np.ndarray, ...]:
     except (DataSourceError, DataLayerError) as error:
         raise InputError(f"{path}: not a readable chart ({_first_line(error)})") from error
     depth_names = [name for name in DEPTH_AREA_LAYERS if name in layers]
+    others = sorted(layers - {LAND_LAYER, *HAZARD_LAYERS})
     if not depth_names:
-        if len(layers) != 1 or is_s57:
+        if len(others) != 1 or is_s57:
             raise InputError(
-                f"{path}: no depth area layer ({', '.join(DEPTH_AREA_LAYERS)}) in {sorted(layers)}"
+                f"{path}: no depth area layer ({', '.join(DEPTH_AREA_LAYERS)}, or one other layer "
+                f"beside land and hazards) in {sorted(layers)}"
             )
-        depth_names = sorted(layers)  # a plain file of depth polygons, e.g. GeoJSON
+        depth_names = others  # a file of depth polygons, e.g. GeoJSON, with optional S-57 named layers
     reader = _LayerReader(path, options, repair=is_s57)
     depth = [reader.read(name, depth_attribute, polygons_only=True) for name in depth_names]
     land = reader.read(LAND_LAYER, None) if LAND_LAYER in layers else _empty()
