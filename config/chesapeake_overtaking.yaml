@@ -5,6 +5,7 @@ name: chesapeake_overtaking
 chart:
   cells: [../../shared/data/enc/US4MD81M/US4MD81M.000]
   clearance_m: 0.5
+  geofilter: [-76.50, 38.66, -76.38, 38.84]   # the stretch of channel the encounter happens in
   simplify_m: 10
 own_ship: {lat: 38.69096, lon: -76.44089, course_deg: 0, speed_kn: 14, length_m: 180,
            draught_m: 9.5, turning_radius_m: 500}

@@ -126,6 +126,9 @@ def plan(problem: PlanningProblem, params: PlannerParameters = PlannerParameters
     """Plan an evasive path (or say why there is none); planning_time_s is the wall time of it all."""
     start = time.perf_counter()
     result = _plan(problem, params)
+    if not result.density_used and result.status != Status.INVALID_INPUT:
+        reason = "no density" if problem.density is None else "w1 = 0"
+        result.message += f" ({reason}: w1 has no effect, cost = w2 * length)"
     result.planning_time_s = time.perf_counter() - start
     return result
 
@@ -137,7 +140,6 @@ def _plan(problem: PlanningProblem, params: PlannerParameters) -> PlanResult:
     if problem_error:
         return PlanResult(Status.INVALID_INPUT, problem_error)
     cost = PathCost(params.w1, params.w2, problem.density)
-    note = "" if cost.uses_density else " (no density: w1 has no effect, cost = w2 * length)"
     own, area = problem.own_ship, problem.area
     assessments = assess(own, problem.targets, params.colregs)
     result = PlanResult(Status.SUCCESS, "", assessments, density_used=cost.uses_density)
@@ -193,8 +195,8 @@ def _plan(problem: PlanningProblem, params: PlannerParameters) -> PlanResult:
     _result_with_points(result, problem, points, cost)
     rules = ", ".join(f"{a.target.mmsi} {a.encounter.name}" for a in give_way) or "none"
     result.message = (
-        f"path of {result.length_m:.0f} m, {len(points)} waypoints; give way to: {rules}{note}"
+        f"path of {result.length_m:.0f} m, {len(points)} waypoints; give way to: {rules}"
         if result.status == Status.SUCCESS
-        else f"no target poses a risk: planned route of {result.length_m:.0f} m{note}"
+        else f"no target poses a risk: planned route of {result.length_m:.0f} m"
     )
     return result

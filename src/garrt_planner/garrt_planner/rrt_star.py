@@ -325,8 +325,37 @@ class RRTStar:
         return self._add(point, int(candidates[k]), float(edge[k]), float(heading[k]), float(room[k]))
 
     # --- the loop -------------------------------------------------------------------------------
+    def _extend(self, sample: np.ndarray, nearest: int) -> int:
+        """ExtendTowards + Feasible + Near + BestParent + InsertNode + ReWire; the new node or -1."""
+        step = self.params.step_m
+        d = sample - self.pos[nearest]
+        dist = float(np.hypot(d[0], d[1]))
+        if dist <= 1e-9:
+            return -1
+        new_point = sample if dist <= step else self.pos[nearest] + d * (step / dist)
+        to_goal = float(np.hypot(*(new_point - self.goal)))
+        if to_goal <= 1e-9 and self.goal_index >= 0:
+            return -1
+        near = self._near(new_point, self._radius())
+        candidates = near if nearest in near else np.append(near, nearest)
+        if self.goal_index >= 0:
+            candidates = candidates[candidates != self.goal_index]
+        new = self._insert_best(new_point, candidates)
+        if new < 0:
+            return -1
+        if to_goal <= 1e-9:
+            self.goal_index = new
+            return new
+        self.grid.insert(new, new_point[0], new_point[1])
+        if self.goal_index >= 0 and to_goal <= self._radius():
+            near = np.append(near, self.goal_index)
+        self._rewire(new, near)
+        if self.goal_index < 0 and to_goal <= step:
+            self.goal_index = self._insert_best(self.goal, np.union1d(self._near(self.goal, step), [new]))
+        return new
+
     def run(self) -> SearchResult:
-        params, step = self.params, self.params.step_m
+        params = self.params
         t_start = time.perf_counter()
         deadline = t_start + params.time_budget_s if params.time_budget_s else math.inf
         max_iterations = params.max_iterations or math.inf
@@ -334,36 +363,11 @@ class RRTStar:
         while iterations < max_iterations and time.perf_counter() < deadline:
             iterations += 1
             sample = self._next_sample()
-            nearest = self._nearest(sample)
-            d = sample - self.pos[nearest]
-            dist = float(np.hypot(d[0], d[1]))
-            if dist <= 1e-9:
-                continue
-            new_point = sample if dist <= step else self.pos[nearest] + d * (step / dist)
-            to_goal = float(np.hypot(*(new_point - self.goal)))
-            if to_goal <= 1e-9 and self.goal_index >= 0:
-                continue
-            near = self._near(new_point, self._radius())
-            candidates = np.union1d(near, [nearest])
-            if self.goal_index >= 0:
-                candidates = candidates[candidates != self.goal_index]
-            new = self._insert_best(new_point, candidates)
-            if new < 0:
-                continue
-            if to_goal <= 1e-9:
-                self.goal_index = new
-            else:
-                self.grid.insert(new, new_point[0], new_point[1])
-                self._rewire(
-                    new,
-                    near
-                    if self.goal_index < 0
-                    else np.append(near, np.array(self._goal_if_near(new_point), dtype=np.int64)),
-                )
-                if self.goal_index < 0 and to_goal <= step:
-                    self.goal_index = self._insert_best(
-                        self.goal, np.union1d(self._near(self.goal, step), [new])
-                    )
+            new = self._extend(sample, self._nearest(sample))
+            # a goal-biased sample is followed step by step while the way is free (RRT-Connect's
+            # greedy extension); every step is a regular RRT* insertion with BestParent and ReWire
+            while sample is self.goal and new >= 0 and self.goal_index < 0:
+                new = self._extend(self.goal, new)
             if self.goal_index >= 0 and self.node_cost[self.goal_index] < self.best_cost - 1e-9:
                 self.best_cost = float(self.node_cost[self.goal_index])
                 elapsed = time.perf_counter() - t_start
@@ -380,9 +384,6 @@ class RRTStar:
             tree_positions=self.pos[: self.n].copy(),
             tree_parents=self.parent[: self.n].copy(),
         )
-
-    def _goal_if_near(self, point: np.ndarray) -> list[int]:
-        return [self.goal_index] if np.hypot(*(self.pos[self.goal_index] - point)) <= self._radius() else []
 
     def _path(self) -> np.ndarray | None:
         if self.goal_index < 0:

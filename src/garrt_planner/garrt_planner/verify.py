@@ -122,6 +122,32 @@ def check_water(points: np.ndarray, water) -> list[Violation]:
     ]
 
 
+def verify_points(
+    points: np.ndarray,
+    own: OwnShip,
+    goal: tuple[float, float],
+    water,
+    targets: list[Vessel],
+    status: str = "SUCCESS",
+) -> list[Violation]:
+    """Every violation of a path (local-frame (k, 2) points) sailed by the own ship from t = 0."""
+    points = np.asarray(points, float)
+    out = []
+    start_gap, goal_gap = (
+        np.hypot(*(points[0] - own.position)),
+        np.hypot(*(points[-1] - np.asarray(goal, float))),
+    )
+    if start_gap > END_TOLERANCE_M:
+        out.append(Violation("start", f"first waypoint is {start_gap:.1f} m from the own ship"))
+    if goal_gap > END_TOLERANCE_M:
+        out.append(Violation("goal", f"last waypoint is {goal_gap:.1f} m from the goal"))
+    out += check_water(points, water)
+    out += check_turns(points, own)
+    if status != "STAND_ON":  # a stand-on vessel keeps course and speed: the others keep clear
+        out += check_targets(points, own, targets, [a.encounter for a in assess(own, targets)])
+    return out
+
+
 def verify_plan(scenario: Scenario, plan: dict, area=None) -> list[Violation]:
     """Every violation of a PLAN.json document (as a dict) in its scenario; [] when the plan is clean.
 
@@ -133,29 +159,12 @@ def verify_plan(scenario: Scenario, plan: dict, area=None) -> list[Violation]:
         return [Violation("plan", f"status {status}: the plan has no path to follow")]
     if len(waypoints) < 2:
         return [Violation("plan", f"status {status} but {len(waypoints)} waypoint(s)")]
+    try:
+        lon = np.array([w["lon"] for w in waypoints], float)
+        lat = np.array([w["lat"] for w in waypoints], float)
+    except (KeyError, TypeError, ValueError) as error:
+        return [Violation("plan", f"waypoints need numeric lat and lon: {error}")]
     area = area if area is not None else load_area(scenario, simplify=False)
     problem = build_problem(scenario, area)
-    frame, own = area.frame, problem.own_ship
-    lon = np.array([w["lon"] for w in waypoints], float)
-    lat = np.array([w["lat"] for w in waypoints], float)
-    points = np.column_stack(frame.to_local(lon, lat))
-    out = []
-    if np.hypot(*(points[0] - own.position)) > END_TOLERANCE_M:
-        out.append(
-            Violation(
-                "start", f"first waypoint is {np.hypot(*(points[0] - own.position)):.1f} m from the own ship"
-            )
-        )
-    if np.hypot(*(points[-1] - np.asarray(problem.goal))) > END_TOLERANCE_M:
-        out.append(
-            Violation(
-                "goal",
-                f"last waypoint is {np.hypot(*(points[-1] - np.asarray(problem.goal))):.1f} m from the goal",
-            )
-        )
-    out += check_water(points, area.geometry)
-    out += check_turns(points, own)
-    if status != "STAND_ON":  # a stand-on vessel keeps course and speed: the others keep clear
-        encounters = [a.encounter for a in assess(own, problem.targets)]
-        out += check_targets(points, own, problem.targets, encounters)
-    return out
+    points = np.column_stack(area.frame.to_local(lon, lat))
+    return verify_points(points, problem.own_ship, problem.goal, area.geometry, problem.targets, status)

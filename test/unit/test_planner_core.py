@@ -1,0 +1,114 @@
+"""The grounding-aware RRT* on small synthetic waters: paths, optimality, determinism, cost, statuses."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from planner_fixtures import assert_verified, channel_area, lane_density, own_ship, params, problem, target
+
+from garrt_planner.cost import PathCost
+from garrt_planner.exact_shortest_path import shortest_path
+from garrt_planner.planner import Status, plan
+
+
+@pytest.fixture(scope="module")
+def area():
+    return channel_area()
+
+
+def test_path_around_an_island_is_verified_and_near_the_exact_optimum(area):
+    prob = problem(area, own_ship(), (1000.0, 11500.0))
+    result = plan(prob, params(iterations=6000, w1=0.0))
+    assert result.status == Status.NO_RISK
+    assert_verified(prob, result)
+    optimum, _ = shortest_path(area.geometry, prob.own_ship.position, np.array(prob.goal))
+    assert optimum <= result.length_m <= 1.02 * optimum
+    assert result.first_solution_s is not None and result.first_solution_s < 0.5
+    assert [c for _, c in result.trace] == sorted((c for _, c in result.trace), reverse=True)
+
+
+def test_without_density_the_plan_says_w1_has_no_effect(area):
+    result = plan(problem(area, own_ship(), (1000.0, 11500.0)), params(iterations=500))
+    assert not result.density_used
+    assert "w1 has no effect" in result.message
+    assert result.cost == pytest.approx(result.length_m)
+
+
+def test_same_seed_and_iteration_cap_give_the_same_plan(area):
+    prob = problem(area, own_ship(), (1000.0, 11500.0), [target(1000.0, 9000.0, 180.0, 10.0)])
+    a, b = plan(prob, params(iterations=1500, seed=7)), plan(prob, params(iterations=1500, seed=7))
+    c = plan(prob, params(iterations=1500, seed=8))
+    assert np.array_equal(a.tree_path, b.tree_path) and a.cost == b.cost and a.iterations == b.iterations
+    assert not np.array_equal(a.tree_path, c.tree_path)
+
+
+def test_density_pulls_the_path_into_the_lane():
+    area = channel_area(width=3000.0, island=False)
+    density = lane_density(area, lane_east=2400.0)
+    prob = problem(area, own_ship(east=1500.0), (1500.0, 11500.0), density=density)
+    weighted = plan(prob, params(iterations=4000, w1=1.0, w2=0.2))
+    shortest = plan(prob, params(iterations=4000, w1=0.0))
+    assert weighted.density_used
+    assert_verified(prob, weighted)
+    lane_distance = np.abs(weighted.points[1:-1, 0] - 2400.0)
+    assert lane_distance.size and lane_distance.min() < 300.0
+    assert shortest.length_m < weighted.length_m
+    cost = PathCost(1.0, 0.2, density)
+    assert cost.path_cost(weighted.points) < cost.path_cost(shortest.points)
+
+
+def test_cost_is_additive_over_edges_and_bounded_by_w2_times_length():
+    area = channel_area(island=False)
+    cost = PathCost(2.0, 0.5, lane_density(area, 1000.0))
+    pts = np.array([[100.0, 100.0], [900.0, 3000.0], [1500.0, 8000.0]])
+    assert cost.path_cost(pts) == pytest.approx(cost.path_cost(pts[:2]) + cost.path_cost(pts[1:]))
+    length = np.linalg.norm(np.diff(pts, axis=0), axis=1).sum()
+    assert 0.5 * length <= cost.path_cost(pts) <= 2.5 * length
+    with pytest.raises(ValueError, match="w1"):
+        PathCost(float("nan"), 1.0)
+
+
+def test_sharp_initial_course_change_respects_the_turning_radius(area):
+    own = own_ship(north=2000.0, east=1000.0, course_deg=90.0, turning_radius=400.0)  # beam on to the goal
+    prob = problem(area, own, (1000.0, 11500.0))
+    result = plan(prob, params(iterations=4000, w1=0.0))
+    assert_verified(prob, result)  # includes: every leg >= the wheel-over distances at its ends
+
+
+def test_rejection_sampler_plans_in_the_same_planner(area):
+    prob = problem(area, own_ship(), (1000.0, 11500.0))
+    base = params(iterations=1500, w1=0.0)
+    result = plan(prob, type(base)(w1=0.0, w2=1.0, search=base.search, sampler="rejection"))
+    assert_verified(prob, result)
+
+
+@pytest.mark.parametrize(
+    ("own", "goal", "status"),
+    [
+        (own_ship(east=300.0, north=5500.0), (1000.0, 11500.0), Status.START_NOT_NAVIGABLE),  # on the island
+        (own_ship(), (-500.0, 11500.0), Status.GOAL_NOT_NAVIGABLE),  # outside the chart
+        (own_ship(east=float("nan")), (1000.0, 11500.0), Status.INVALID_INPUT),
+        (own_ship(speed_kn=0.0), (1000.0, 11500.0), Status.INVALID_INPUT),
+    ],
+)
+def test_bad_input_gives_a_status(area, own, goal, status):
+    result = plan(problem(area, own, goal), params(iterations=200))
+    assert result.status == status and result.message and result.waypoints == []
+
+
+def test_unreachable_goal_gives_no_path():
+    import shapely
+    from planner_fixtures import FRAME
+
+    from garrt_enc.navigable_area import NavigableArea
+
+    ponds = shapely.union_all([shapely.box(0, 0, 2000, 5000), shapely.box(0, 6000, 2000, 11000)])
+    area = NavigableArea.from_geometry(ponds, FRAME)
+    result = plan(problem(area, own_ship(), (1000.0, 10000.0)), params(iterations=800))
+    assert result.status == Status.NO_PATH and "no feasible path" in result.message
+
+
+def test_target_on_top_of_own_ship_gives_no_path(area):
+    prob = problem(area, own_ship(), (1000.0, 11500.0), [target(1000.0, 350.0, 180.0, 8.0)])
+    result = plan(prob, params(iterations=200))
+    assert result.status == Status.NO_PATH and "comfort zone" in result.message

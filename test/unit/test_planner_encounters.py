@@ -1,0 +1,97 @@
+"""Encounters planned in a channel: COLREGs sides, several targets, stand-on and no-risk statuses."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from planner_fixtures import assert_verified, channel_area, own_ship, params, problem, target
+
+from garrt_planner.colregs import Encounter
+from garrt_planner.kinematics import TargetSet
+from garrt_planner.planner import Status, plan
+
+
+@pytest.fixture(scope="module")
+def wide():
+    return channel_area(width=4000.0, island=False)
+
+
+def _body_at_passing(result, prob, k, axis):
+    """The own ship's body-frame coordinates in target k's frame where it crosses the given axis."""
+    from garrt_planner.verify import _sample_path
+
+    pos, times, _ = _sample_path(result.points, prob.own_ship.speed)
+    body = TargetSet([prob.targets[k]]).body_points(pos, times)[0]
+    change = np.flatnonzero(np.sign(body[:-1, axis]) != np.sign(body[1:, axis]))
+    return body[change]
+
+
+def test_head_on_passes_port_to_port(wide):
+    prob = problem(
+        wide,
+        own_ship(east=2000.0),
+        (2000.0, 11500.0),
+        [target(2000.0, 8000.0, 180.0, 10.0)],
+        plan_without_risk=False,
+    )
+    result = plan(prob, params(iterations=3000))
+    assert result.status == Status.SUCCESS and result.encounter == Encounter.HEAD_ON
+    assert_verified(prob, result)
+    abeam = _body_at_passing(result, prob, 0, axis=0)
+    assert len(abeam) and (abeam[:, 1] < 0.0).all()  # on the target's port side
+    assert result.points[1:-1, 0].max() > 2000.0  # altered to starboard (east)
+
+
+def test_crossing_give_way_passes_astern(wide):
+    prob = problem(
+        wide,
+        own_ship(east=1500.0),
+        (1500.0, 11500.0),
+        [target(3500.0, 3500.0, 270.0, 8.0)],
+        plan_without_risk=False,
+    )
+    result = plan(prob, params(iterations=3000))
+    assert result.encounter == Encounter.CROSSING_GIVE_WAY
+    assert_verified(prob, result)
+    crossings = _body_at_passing(result, prob, 0, axis=1)
+    assert len(crossings) and (crossings[:, 0] < 0.0).all()  # astern of the target
+
+
+def test_overtaking_keeps_out_of_the_slower_ships_domain(wide):
+    prob = problem(wide, own_ship(east=2000.0, speed_kn=14.0), (2000.0, 11500.0), [target(2000.0, 2500.0, 0.0, 5.0)],
+                   plan_without_risk=False)  # fmt: skip
+    result = plan(prob, params(iterations=3000))
+    assert result.encounter == Encounter.OVERTAKING
+    assert_verified(prob, result)
+
+
+def test_several_targets_at_once(wide):
+    targets = [target(2000.0, 8000.0, 180.0, 10.0, mmsi=1), target(3500.0, 4000.0, 270.0, 6.0, mmsi=2),
+               target(1000.0, 6000.0, 0.0, 3.0, mmsi=3)]  # fmt: skip
+    prob = problem(wide, own_ship(east=2000.0), (2000.0, 11500.0), targets, plan_without_risk=False)
+    result = plan(prob, params(iterations=4000))
+    assert result.status == Status.SUCCESS, result.message
+    assert_verified(prob, result)
+
+
+def test_stand_on_and_no_risk_keep_the_nominal_route(wide):
+    stand_on = problem(
+        wide,
+        own_ship(east=2000.0),
+        (2000.0, 11500.0),
+        [target(500.0, 3000.0, 90.0, 8.0)],
+        plan_without_risk=False,
+    )
+    result = plan(stand_on, params(iterations=500))
+    assert result.status == Status.STAND_ON and result.encounter == Encounter.CROSSING_STAND_ON
+    assert result.iterations == 0 and len(result.waypoints) == 2
+    clear = problem(
+        wide,
+        own_ship(east=2000.0),
+        (2000.0, 11500.0),
+        [target(3900.0, -2000.0, 180.0, 8.0)],
+        plan_without_risk=False,
+    )
+    result = plan(clear, params(iterations=500))
+    assert result.status == Status.NO_RISK and result.iterations == 0
+    assert np.allclose([(w.east, w.north) for w in result.waypoints], [(2000.0, 300.0), (2000.0, 11500.0)])

@@ -1,0 +1,116 @@
+"""Scenario YAML checking, and `garrt plan` / `garrt verify` end to end on the real chart."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+import yaml
+from conftest import REPO, shared_data
+
+from garrt_enc.errors import InputError
+from garrt_planner.cli import main
+from garrt_planner.scenario import load_scenario
+
+HEAD_ON = REPO / "config" / "chesapeake_head_on.yaml"
+
+
+def _write(tmp_path: Path, data: dict, name: str = "scenario.yaml") -> Path:
+    path = tmp_path / name
+    path.write_text(yaml.safe_dump(data, sort_keys=False))
+    return path
+
+
+def _scenario_dict() -> dict:
+    data = yaml.safe_load(HEAD_ON.read_text())
+    data["chart"]["cells"] = [str(shared_data("enc/US4MD81M/US4MD81M.000"))]
+    data["planner"].update(time_budget_s=5.0, max_iterations=1500)
+    return data
+
+
+def test_config_scenario_loads_with_paths_relative_to_the_file():
+    scenario = load_scenario(HEAD_ON)
+    assert scenario.chart["cells"][0] == (REPO.parent / "shared/data/enc/US4MD81M/US4MD81M.000").resolve()
+    assert scenario.own_ship.draught_m == 9.5 and scenario.targets[0].mmsi == 219000001
+
+
+@pytest.mark.parametrize(
+    ("edit", "message"),
+    [
+        (
+            lambda d: d["own_ship"].update(speed_kts=12),
+            "unknown key 'own_ship.speed_kts'; did you mean 'speed_kn'",
+        ),
+        (lambda d: d.update(planer={}), "unknown key 'scenario.planer'; did you mean 'planner'"),
+        (lambda d: d["own_ship"].pop("draught_m"), "missing key 'own_ship.draught_m'"),
+        (lambda d: d.pop("goal"), "missing key 'scenario.goal'"),
+        (
+            lambda d: d["targets"][0].update(lenght_m=3),
+            "unknown key 'targets[0].lenght_m'; did you mean 'length_m'",
+        ),
+        (lambda d: d["own_ship"].update(speed_kn="fast"), "'own_ship.speed_kn' must be a finite number"),
+        (lambda d: d["own_ship"].update(lat=float("nan")), "'own_ship.lat' must be a finite number"),
+        (lambda d: d["chart"].update(synthetic="strait"), "exactly one of 'cells' or 'synthetic'"),
+        (lambda d: d["planner"].update(step_m=-1), "'planner.step_m' must be > 0"),
+        (lambda d: d["chart"].update(cells=["missing.000"]), "missing.000"),
+    ],
+)
+def test_bad_scenarios_name_the_key(tmp_path, edit, message):
+    data = yaml.safe_load(HEAD_ON.read_text())
+    edit(data)
+    path = _write(tmp_path, data)
+    with pytest.raises(
+        InputError,
+        match=message.replace("(", r"\(").replace(")", r"\)").replace("[", r"\[").replace("]", r"\]"),
+    ):
+        scenario = load_scenario(path)
+        from garrt_planner.scenario import load_area
+
+        load_area(scenario)
+
+
+def test_synthetic_chart_is_selected_by_name(tmp_path):
+    data = {"chart": {"synthetic": "straight"}, "own_ship": yaml.safe_load(HEAD_ON.read_text())["own_ship"],
+            "goal": {"lat": 55.5, "lon": 10.5}}  # fmt: skip
+    with pytest.raises(InputError, match="did you mean 'strait'"):
+        load_scenario(_write(tmp_path, data))
+
+
+def test_plan_then_verify_on_the_real_chart(tmp_path, capsys):
+    scenario = _write(tmp_path, _scenario_dict())
+    before = scenario.read_text()
+    out, png = tmp_path / "plan.json", tmp_path / "plan.png"
+    assert main(["plan", str(scenario), "--out", str(out), "--plot", str(png), "--seed", "3"]) == 0
+    doc = json.loads(out.read_text())
+    assert set(doc) == {"status", "message", "encounters", "waypoints", "cost", "length_m", "iterations",
+                        "planning_time_s", "first_solution_s", "trace"}  # fmt: skip
+    assert doc["status"] == "SUCCESS" and doc["encounters"][0]["encounter"] == "HEAD_ON"
+    assert set(doc["waypoints"][0]) == {"lat", "lon", "north", "east", "acceptance_radius"}
+    assert doc["waypoints"][0]["acceptance_radius"] >= 2 * 180.0
+    assert png.stat().st_size > 10_000 and scenario.read_text() == before
+    assert main(["verify", str(scenario), str(out)]) == 0
+    assert "SUCCESS" in capsys.readouterr().err
+
+
+def test_verify_reports_a_plan_across_land(tmp_path, capsys):
+    scenario = _write(tmp_path, _scenario_dict())
+    doc = {"status": "SUCCESS", "waypoints": [
+        {"lat": 38.69997, "lon": -76.44090}, {"lat": 38.69997, "lon": -76.43975},  # 100 m east: a 90 deg turn
+        {"lat": 38.75, "lon": -76.30}, {"lat": 38.80807, "lon": -76.44103}]}  # fmt: skip
+    bad = tmp_path / "bad.json"
+    bad.write_text(json.dumps(doc))
+    assert main(["verify", str(scenario), str(bad)]) == 1
+    printed = capsys.readouterr().out
+    assert "water (leg 1)" in printed and "turn (leg 0)" in printed
+
+
+def test_plan_refuses_to_overwrite_the_scenario_and_reports_bad_positions(tmp_path, capsys):
+    scenario = _write(tmp_path, _scenario_dict())
+    assert main(["plan", str(scenario), "--out", str(scenario)]) == 2
+    assert "scenario file itself" in capsys.readouterr().err
+    data = _scenario_dict()
+    data["goal"] = {"lat": 38.75, "lon": -76.30}  # on the shallow eastern shore
+    out = tmp_path / "plan.json"
+    assert main(["plan", str(_write(tmp_path, data, "shallow.yaml")), "--out", str(out)]) == 1
+    assert json.loads(out.read_text())["status"] == "GOAL_NOT_NAVIGABLE"
