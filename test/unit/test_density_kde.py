@@ -50,7 +50,7 @@ def test_fft_kde_matches_exact_kde_within_one_percent(bandwidth):
     spec = GridSpec.covering((-1500.0, -800.0, 1500.0, 1000.0), 20.0)
     fft = kde_grid(east, north, spec, bandwidth)
     exact = _exact_kde(east, north, spec, bandwidth)
-    assert np.abs(fft / fft.max() - exact / exact.max()).max() < 0.01
+    assert np.abs(fft / fft.max() - exact / exact.max()).max() < 0.003  # brief: < 1 %; measured 0.06-0.2 %
     assert np.abs(fft - exact).max() < 0.01 * exact.max()  # also as a density in 1/m^2
 
 

@@ -184,24 +184,33 @@ def linear_binning(east: np.ndarray, north: np.ndarray, spec: GridSpec) -> np.nd
     """Counts per cell centre, each point spread over its 4 surrounding centres bilinearly.
 
     Points outside the outermost centres are dropped (callers pad the grid by the kernel's reach).
+    Cell coordinates are float32 (a 4096-cell grid still resolves 1/4000 of a cell): half the memory
+    traffic of float64, which is what this loop over millions of points is bound by.
     """
-    r = (np.asarray(north, np.float64) - spec.north0) * (1.0 / spec.resolution)
-    c = (np.asarray(east, np.float64) - spec.east0) * (1.0 / spec.resolution)
+    inv = 1.0 / spec.resolution
+    r = np.subtract(north, spec.north0, dtype=np.float32)
+    r *= inv
+    c = np.subtract(east, spec.east0, dtype=np.float32)
+    c *= inv
     inside = (r >= 0) & (r < spec.rows - 1) & (c >= 0) & (c < spec.cols - 1)
     if not inside.all():
         r, c = r[inside], c[inside]
-    r0, c0 = r.astype(np.int64), c.astype(np.int64)
+    r0, c0 = r.astype(np.int32), c.astype(np.int32)
     fr, fc = r - r0, c - c0
-    index = r0 * spec.cols + c0
+    index = r0 * np.int32(spec.cols)
+    index += c0
     size = spec.rows * spec.cols
-    w_right = fc * (1.0 - fr)
-    w_up = fr * (1.0 - fc)
-    w_both = fr * fc
-    w_none = 1.0 - fr - fc + w_both
-    counts = np.bincount(index, w_none, size)
-    counts[1:] += np.bincount(index, w_right, size)[:-1]
-    counts[spec.cols :] += np.bincount(index, w_up, size)[: -spec.cols]
-    counts[spec.cols + 1 :] += np.bincount(index, w_both, size)[: -spec.cols - 1]
+    # Per cell, the count and the sums of fr, fc and fr*fc of its points give all four corner weights:
+    # (0,0) gets sum (1-fr)(1-fc), (0,1) sum fc(1-fr), (1,0) sum fr(1-fc), (1,1) sum fr*fc. One
+    # unweighted and three weighted bincounts instead of four weighted ones and their weight arrays.
+    n = np.bincount(index, None, size).astype(np.float64)
+    m_r = np.bincount(index, fr, size)
+    m_c = np.bincount(index, fc, size)
+    m_rc = np.bincount(index, fr * fc, size)
+    counts = n - m_r - m_c + m_rc
+    counts[1:] += (m_c - m_rc)[:-1]
+    counts[spec.cols :] += (m_r - m_rc)[: -spec.cols]
+    counts[spec.cols + 1 :] += m_rc[: -spec.cols - 1]
     return counts.reshape(spec.rows, spec.cols)
 
 
@@ -213,10 +222,17 @@ def kernel_pad(bandwidth: tuple[float, float], resolution: float, cut_sigma: flo
 def smooth(
     counts: np.ndarray, bandwidth: tuple[float, float], resolution: float, cut_sigma: float
 ) -> np.ndarray:
-    """Convolve binned counts with the Gaussian kernel sampled on the grid (normalised to sum 1)."""
+    """Convolve binned counts with the Gaussian kernel sampled on the grid (normalised to sum 1).
+
+    Linear binning moves a point at fraction f of a cell to its two neighbours, which adds a variance
+    f (1 - f) resolution^2 per axis, resolution^2 / 6 on average; the sampled kernel's variance is
+    reduced by as much so that the result has the bandwidth asked for (this halves the error at a
+    resolution of h / 2).
+    """
     pad_rows, pad_cols = kernel_pad(bandwidth, resolution, cut_sigma)
-    kernel_n = np.exp(-0.5 * (np.arange(-pad_rows, pad_rows + 1) * resolution / bandwidth[0]) ** 2)
-    kernel_e = np.exp(-0.5 * (np.arange(-pad_cols, pad_cols + 1) * resolution / bandwidth[1]) ** 2)
+    sigma_n, sigma_e = (math.sqrt(h * h - resolution * resolution / 6.0) for h in bandwidth)
+    kernel_n = np.exp(-0.5 * (np.arange(-pad_rows, pad_rows + 1) * resolution / sigma_n) ** 2)
+    kernel_e = np.exp(-0.5 * (np.arange(-pad_cols, pad_cols + 1) * resolution / sigma_e) ** 2)
     kernel = np.outer(kernel_n / kernel_n.sum(), kernel_e / kernel_e.sum())
     return fftconvolve(counts, kernel, mode="same")
 
