@@ -27,11 +27,14 @@ class NodeStatus:
         self._status.level = level
         self._status.message = message
         self._status.values = [KeyValue(key=k, value=str(v)) for k, v in values.items()]
-        log = {
-            DiagnosticStatus.OK: self._node.get_logger().info,
-            DiagnosticStatus.WARN: self._node.get_logger().warn,
-        }
-        log.get(level, self._node.get_logger().error)(message)
+        # rclpy refuses one call site logging at changing severities: one call per level.
+        logger = self._node.get_logger()
+        if level == DiagnosticStatus.OK:
+            logger.info(message)
+        elif level == DiagnosticStatus.WARN:
+            logger.warn(message)
+        else:
+            logger.error(message)
         self.publish()
 
     def ok(self, message: str, **values: object) -> None:

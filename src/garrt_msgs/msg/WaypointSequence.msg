@@ -18,7 +18,7 @@ uint8 NONE=0                  # no encounter (no target at risk)
 uint8 HEAD_ON=1               # COLREGs rule 14
 uint8 CROSSING_GIVE_WAY=2     # rule 15, target on own starboard side
 uint8 CROSSING_STAND_ON=3     # rule 15, target on own port side (rule 17: stand on)
-uint8 OVERTAKING=4            # rule 13, own ship overtaking the target
+uint8 OVERTAKING=4            # rule 13, own ship overtaking the target (give way, either side)
 uint8 OVERTAKEN=5             # rule 13, the target overtaking own ship (own ship stands on)
 uint8 encounter               # the encounter that triggered the plan
 uint32 target_mmsi            # MMSI of that target (0 when none)

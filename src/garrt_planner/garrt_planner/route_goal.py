@@ -1,0 +1,59 @@
+"""The planner's goal: a navigable point on the nominal route past the encounter.
+
+The paper "selects a point along the nominal trajectory as the goal configuration"; here it lies
+`past_m` beyond where the own ship would be at the target's TCPA, measured along the route from the
+own ship's projection onto it, and moves further along the route until it is in navigable water.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+GOAL_SEARCH_STEP_M = 50.0
+
+
+def _arc_lengths(route: np.ndarray) -> np.ndarray:
+    return np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(route, axis=0), axis=1))])
+
+
+def project_onto_route(route: np.ndarray, point: np.ndarray) -> float:
+    """Distance along the route polyline of the point of the route nearest `point`."""
+    arcs = _arc_lengths(route)
+    best, best_s = np.inf, 0.0
+    for k in range(len(route) - 1):
+        a, b = route[k], route[k + 1]
+        ab = b - a
+        u = float(np.clip((point - a) @ ab / max(ab @ ab, 1e-12), 0.0, 1.0))
+        distance = float(np.linalg.norm(a + u * ab - point))
+        if distance < best:
+            best, best_s = distance, arcs[k] + u * float(np.linalg.norm(ab))
+    return best_s
+
+
+def point_at(route: np.ndarray, s: float) -> np.ndarray:
+    arcs = _arc_lengths(route)
+    s = float(np.clip(s, 0.0, arcs[-1]))
+    k = min(int(np.searchsorted(arcs, s, side="right")) - 1, len(route) - 2)
+    span = arcs[k + 1] - arcs[k]
+    u = 0.0 if span <= 0 else (s - arcs[k]) / span
+    return route[k] + u * (route[k + 1] - route[k])
+
+
+def goal_on_route(route: np.ndarray, own_position: np.ndarray, ahead_m: float, contains) -> np.ndarray | None:
+    """The first navigable route point at least `ahead_m` along the route past the own ship.
+
+    `contains(east, north) -> bool` tests navigability. Returns None when no such point exists
+    before the end of the route (then the end itself, if navigable, is the caller's fallback).
+    """
+    route = np.asarray(route, float).reshape(-1, 2)
+    if len(route) < 2:
+        return None
+    total = _arc_lengths(route)[-1]
+    s = min(project_onto_route(route, np.asarray(own_position, float)) + ahead_m, total)
+    while s <= total:
+        point = point_at(route, s)
+        if contains(point[0], point[1]):
+            return point
+        s += GOAL_SEARCH_STEP_M
+    end = route[-1]
+    return end if contains(end[0], end[1]) else None

@@ -1,0 +1,224 @@
+"""planner_node with real enc_map_node processes on the Chesapeake chart: the encounters of COLREGs
+rules 13-15 end in verified plans, stand-on keeps course, a new draught leads to a new plan, and
+malformed messages leave the node up."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from data_paths import shared_data
+from garrt_msgs.msg import NavigableArea, VesselState, VesselStateArray, WaypointSequence
+from ros_harness import LATCHED, set_parameters
+
+pytestmark = pytest.mark.integration
+CONFIG = Path(__file__).resolve().parents[2] / "config"
+PLAN_DEADLINE_S = 30.0
+
+
+def _scenario(name: str):
+    from garrt_enc.area_message import from_message
+    from garrt_planner.scenario import load_scenario
+
+    shared_data("enc/US4MD81M/US4MD81M.000")
+    return load_scenario(CONFIG / f"{name}.yaml"), from_message
+
+
+def _state(vessel, frame, mmsi: int) -> VesselState:
+    east, north, course, speed = vessel.in_frame(frame)
+    return VesselState(
+        mmsi=mmsi,
+        north=float(north),
+        east=float(east),
+        course=float(course),
+        speed=float(speed),
+        heading=float(course),
+        length=float(vessel.length_m),
+        beam=math.nan,
+        draught=float(vessel.draught_m) if vessel.draught_m else math.nan,
+    )
+
+
+def _start(launch, probe, scenario, **planner_overrides):
+    from garrt_planner.scenario_parameters import enc_map_parameters, planner_parameters
+
+    launch("garrt_enc", "enc_map_node", parameters=enc_map_parameters(scenario))
+    planner = launch(
+        "garrt_planner",
+        "planner_node",
+        parameters={**planner_parameters(scenario), "assess_period_s": 0.25, **planner_overrides},
+    )
+    return planner
+
+
+def _run_until_plan(probe, scenario, area_message, accept, targets=True) -> WaypointSequence:
+    """Publish own ship and targets (as a tracker would) until a plan that `accept`s arrives."""
+    from garrt_enc.local_frame import LocalFrame
+
+    frame = LocalFrame(area_message.origin_latitude, area_message.origin_longitude)
+    own_pub = probe.node.create_publisher(VesselState, "own_ship/state", 10)
+    targets_pub = probe.node.create_publisher(VesselStateArray, "targets", 10)
+    own = _state(scenario.own_ship, frame, 0)
+    array = VesselStateArray(vessels=[_state(t, frame, t.mmsi) for t in scenario.targets] if targets else [])
+    plans = probe.collect(WaypointSequence, "waypoints", LATCHED)
+
+    def arrived() -> bool:
+        array.header.stamp = probe.node.get_clock().now().to_msg()
+        own_pub.publish(own)
+        targets_pub.publish(array)
+        probe.executor.spin_once(timeout_sec=0.2)
+        return any(accept(p) for p in plans)
+
+    probe.spin_until(arrived, PLAN_DEADLINE_S, "an accepted plan on /waypoints")
+    return next(p for p in plans if accept(p))
+
+
+def _verify(plan: WaypointSequence, scenario, area_message, from_message) -> None:
+    """Independent checks: legs inside the navigable area, never inside the target's domain, and
+    the COLREGs side at the closest point."""
+    from garrt_enc.local_frame import LocalFrame
+
+    area = from_message(area_message)
+    points = np.array([[w.east, w.north] for w in plan.waypoints])
+    assert len(points) >= 2
+    assert area.covers_segments(points[:-1], points[1:]).all(), "a leg leaves the navigable area"
+    frame = LocalFrame(area_message.origin_latitude, area_message.origin_longitude)
+    t, own_e, own_n = _own_track(plan, scenario)
+    for target in scenario.targets:
+        te, tn, tc, ts = target.in_frame(frame)
+        along = (own_e - te - ts * math.sin(tc) * t) * math.sin(tc) + (
+            own_n - tn - ts * math.cos(tc) * t
+        ) * math.cos(tc)
+        across = (own_e - te - ts * math.sin(tc) * t) * math.cos(tc) - (
+            own_n - tn - ts * math.cos(tc) * t
+        ) * math.sin(tc)
+        inside = (along / (4.0 * target.length_m)) ** 2 + (across / (1.6 * target.length_m)) ** 2 < 1.0
+        assert not inside.any(), f"own ship enters the 8L x 3.2L domain of target {target.mmsi}"
+
+
+def _own_track(plan, scenario, samples: int = 4000):
+    """Own ship along the waypoints at its speed: (t, east, north) sampled densely."""
+    speed = scenario.own_ship.speed_kn * 1852.0 / 3600.0
+    points = np.array([[w.east, w.north] for w in plan.waypoints])
+    times = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(points, axis=0), axis=1)) / speed])
+    t = np.linspace(0.0, times[-1], samples)
+    return t, np.interp(t, times, points[:, 0]), np.interp(t, times, points[:, 1])
+
+
+def _target_side_at_cpa(plan, scenario, area_message) -> tuple[float, float]:
+    """(signed side of the target as seen from own ship at the closest approach: >0 port, <0 starboard;
+    along-track position of own ship relative to the target then: >0 ahead of the target)."""
+    from garrt_enc.local_frame import LocalFrame
+
+    frame = LocalFrame(area_message.origin_latitude, area_message.origin_longitude)
+    speed = scenario.own_ship.speed_kn * 1852.0 / 3600.0
+    te, tn, tc, ts = scenario.targets[0].in_frame(frame)
+    points = np.array([[w.east, w.north] for w in plan.waypoints])
+    legs = np.diff(points, axis=0)
+    lengths = np.linalg.norm(legs, axis=1)
+    times = np.concatenate([[0.0], np.cumsum(lengths) / speed])
+    t, own_e, own_n = _own_track(plan, scenario)
+    tgt_e, tgt_n = te + ts * math.sin(tc) * t, tn + ts * math.cos(tc) * t
+    k = int(np.argmin(np.hypot(tgt_e - own_e, tgt_n - own_n)))
+    leg = min(int(np.searchsorted(times, t[k], side="right")) - 1, len(legs) - 1)
+    heading = legs[leg] / lengths[leg]
+    rel = np.array([tgt_e[k] - own_e[k], tgt_n[k] - own_n[k]])
+    side = heading[0] * rel[1] - heading[1] * rel[0]  # x = east, y = north: > 0 target to port
+    ahead = -(rel @ np.array([math.sin(tc), math.cos(tc)]))  # own ship along the target's course
+    return float(side), float(ahead)
+
+
+def test_head_on_passes_port_to_port(launch, probe):
+    scenario, from_message = _scenario("chesapeake_head_on")
+    planner = _start(launch, probe, scenario)
+    area = probe.wait_for_message(NavigableArea, "navigable_area", timeout_s=60)
+    plan = _run_until_plan(probe, scenario, area, lambda p: p.status == WaypointSequence.SUCCESS)
+    assert plan.encounter == WaypointSequence.HEAD_ON and plan.target_mmsi == scenario.targets[0].mmsi
+    assert plan.length > 0 and plan.iterations > 0 and plan.planning_time > 0
+    _verify(plan, scenario, area, from_message)
+    side, _ = _target_side_at_cpa(plan, scenario, area)
+    assert side > 0, "head-on: the target must be on own port side at the closest point"
+    assert planner.alive, planner.output()
+
+
+def test_crossing_give_way_passes_astern(launch, probe):
+    scenario, from_message = _scenario("chesapeake_crossing")
+    _start(launch, probe, scenario)
+    area = probe.wait_for_message(NavigableArea, "navigable_area", timeout_s=60)
+    plan = _run_until_plan(probe, scenario, area, lambda p: p.status == WaypointSequence.SUCCESS)
+    assert plan.encounter == WaypointSequence.CROSSING_GIVE_WAY
+    _verify(plan, scenario, area, from_message)
+    _, ahead = _target_side_at_cpa(plan, scenario, area)
+    assert ahead < 0, "crossing give-way: own ship must pass astern of the target"
+
+
+def test_overtaking_plans_a_passing(launch, probe):
+    scenario, from_message = _scenario("chesapeake_overtaking")
+    _start(launch, probe, scenario)
+    area = probe.wait_for_message(NavigableArea, "navigable_area", timeout_s=60)
+    plan = _run_until_plan(probe, scenario, area, lambda p: p.status == WaypointSequence.SUCCESS)
+    assert plan.encounter == WaypointSequence.OVERTAKING
+    _verify(plan, scenario, area, from_message)
+
+
+def test_stand_on_keeps_the_nominal_route(launch, probe):
+    scenario, from_message = _scenario("chesapeake_crossing")
+    # Mirror the crossing target to the own ship's port side, heading east: own ship stands on.
+    target = scenario.targets[0]
+    mirrored = type(target)(
+        **{**target.__dict__, "lon": 2 * scenario.own_ship.lon - target.lon, "course_deg": 90.0}
+    )
+    scenario.targets[0] = mirrored
+    _start(launch, probe, scenario)
+    area = probe.wait_for_message(NavigableArea, "navigable_area", timeout_s=60)
+    plan = _run_until_plan(probe, scenario, area, lambda p: p.status == WaypointSequence.STAND_ON)
+    assert plan.encounter == WaypointSequence.CROSSING_STAND_ON and plan.iterations == 0
+    points = np.array([[w.east, w.north] for w in plan.waypoints])
+    assert len(points) == 2  # own position and the route's end: no deviation
+
+
+def test_new_draught_gives_a_new_area_and_a_new_plan(launch, probe):
+    scenario, from_message = _scenario("chesapeake_head_on")
+    _start(launch, probe, scenario)
+    first = probe.wait_for_message(NavigableArea, "navigable_area", timeout_s=60)
+    _run_until_plan(probe, scenario, first, lambda p: p.status == WaypointSequence.SUCCESS)
+    stamp = probe.node.get_clock().now().nanoseconds
+    assert set_parameters(probe, "enc_map_node", draught_m=6.0)[0].successful
+    second = probe.wait_for_message(
+        NavigableArea, "navigable_area", timeout_s=60, accept=lambda m: m.draught == 6.0
+    )
+    assert second.area > first.area
+    plan = _run_until_plan(
+        probe,
+        scenario,
+        second,
+        lambda p: (
+            p.status == WaypointSequence.SUCCESS
+            and p.header.stamp.sec * 10**9 + p.header.stamp.nanosec > stamp
+        ),
+    )
+    _verify(plan, scenario, second, from_message)
+
+
+def test_malformed_messages_leave_the_node_up(launch, probe):
+    scenario, from_message = _scenario("chesapeake_head_on")
+    planner = _start(launch, probe, scenario)
+    area = probe.wait_for_message(NavigableArea, "navigable_area", timeout_s=60)
+    bad_area = NavigableArea(ring_east=[0.0, 1.0], ring_north=[0.0], ring_lengths=[5], ring_is_hole=[False])
+    area_pub = probe.node.create_publisher(NavigableArea, "navigable_area", LATCHED)
+    own_pub = probe.node.create_publisher(VesselState, "own_ship/state", 10)
+    targets_pub = probe.node.create_publisher(VesselStateArray, "targets", 10)
+    probe.wait_for_subscribers(own_pub)
+    nan_state = VesselState(mmsi=1, north=math.nan, east=0.0, course=math.inf, speed=-3.0, length=-1.0)
+    for _ in range(20):
+        area_pub.publish(bad_area)
+        own_pub.publish(nan_state)
+        targets_pub.publish(VesselStateArray(vessels=[nan_state, VesselState(mmsi=2, speed=1e9, length=1e9)]))
+        probe.executor.spin_once(timeout_sec=0.05)
+    # Still alive and still planning from good input.
+    plan = _run_until_plan(probe, scenario, area, lambda p: p.status == WaypointSequence.SUCCESS)
+    assert plan.encounter == WaypointSequence.HEAD_ON
+    assert planner.alive, planner.output()
