@@ -34,7 +34,7 @@ DRAUGHT_M = 10.0
 SIMPLIFY_M = 10.0
 DEEP_CHANNEL_BOX = (-76.45, 38.55, -76.30, 38.75)  # lon/lat around the bay's deep shipping channel
 RUNS = 10
-SAMPLER_RUNS = {100_000: 10, 1_000_000: 5}
+SAMPLER_RUNS = {100_000: 20, 1_000_000: 7}
 PAPER_CONFIGURE_S = (0.35, 0.47)  # the paper's chart configuring time
 TARGET_CONFIGURE_S = 0.2
 
