@@ -156,3 +156,33 @@ def test_bad_inputs_are_clear_errors(tmp_path, monkeypatch):
     monkeypatch.setitem(sys.modules, "garrt_ais_sim.bag_io", None)  # as if the bag reader were absent
     with pytest.raises(InputError, match="bag_io"):
         read_ais([bag])
+
+
+def test_csv_with_missing_columns_or_bad_values(tmp_path):
+    short = tmp_path / "short.csv"
+    short.write_text("MMSI,BaseDateTime,LAT,LON\n1,2023-01-01T00:00:00,1,2\n")
+    with pytest.raises(InputError, match="lacks the columns"):
+        read_ais([short])
+    header = "MMSI,BaseDateTime,LAT,LON,SOG,COG,Heading,VesselName,IMO,CallSign,VesselType,Status,Length,Width,Draft,Cargo,TransceiverClass"
+    bad = tmp_path / "bad.csv"
+    bad.write_text(
+        header + "\n"
+        "366000001,2023-01-01T00:00:00,abc,-76.1,10,90,90,A,,,70,0,100,20,5,70,A\n"
+        "366000002,2023-01-01T00:00:05,38.5,-76.2,10,90,90,B,,,70,0,100,20,5,70,A\n"
+        "not-an-mmsi,2023-01-01T00:00:05,38.5,-76.2,10,90,90,B,,,70,0,100,20,5,70,A\n"
+    )
+    records, summary = read_ais([bad])
+    assert len(records) == 1 and records.mmsi[0] == 366000002
+    assert summary.no_position == 1 and summary.garbled == 1
+
+
+def test_bags_are_read_through_bag_io(tmp_path):
+    bag_io = pytest.importorskip("garrt_ais_sim.bag_io")
+    records, _ = read_ais([shared_data(DMA_DRIFT)])
+    bag = tmp_path / "drift_bag"
+    bag_io.write_ais_bag(records.select(slice(0, 500)), bag)
+    assert ais_format_of(bag) == "bag"
+    again, summary = read_ais([bag])
+    assert len(again) == summary.positions == 500
+    np.testing.assert_allclose(again.lat, records.lat[:500])
+    assert np.all(again.draught == pytest.approx(9.4))

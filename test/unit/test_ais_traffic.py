@@ -7,8 +7,8 @@ import json
 import numpy as np
 import pytest
 import shapely
-from conftest import shared_data
 
+from data_paths import shared_data
 from garrt_ais_sim.ais_readers import read_ais
 from garrt_ais_sim.ais_records import KNOT_M_S
 from garrt_ais_sim.historical_traffic import TrafficParams, generate_traffic, write_nmea

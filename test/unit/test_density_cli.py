@@ -6,8 +6,8 @@ import json
 
 import numpy as np
 import pytest
-from conftest import shared_data
 
+from data_paths import shared_data
 from garrt_planner.cli import main
 from garrt_planner.density_grid import DensityGrid
 
@@ -52,3 +52,22 @@ def test_density_cli_selector_bandwidth(tmp_path, capsys):
     h_north, h_east = result["bandwidth_m"]
     # 5,029 positions drifting over about 5 x 8 km: Scott's rule gives a few hundred metres
     assert 100 < h_north < 2000 and 100 < h_east < 2000 and np.isfinite([h_north, h_east]).all()
+
+
+def test_density_over_the_chart_from_generated_traffic(tmp_path, capsys):
+    """The chart's own waters: simulated traffic on US4MD81M, then Fig. 3 drawn over the chart."""
+    cell = shared_data("enc/US4MD81M/US4MD81M.000")
+    traffic = tmp_path / "traffic.nmea"
+    assert main(["traffic", str(cell), "--out", str(traffic), "--vessels", "8", "--seed", "3", "--hours", "2",
+                 "--draughts", "5", "10"]) == 0  # fmt: skip
+    origin = json.loads(capsys.readouterr().out)["origin_deg"]
+    out, plot = tmp_path / "grid.npz", tmp_path / "fig3.png"
+    argv = ["density", str(traffic), "--bbox", "-76.6", "38.35", "-76.0", "39.05", "--min-draught", "6",
+            "--bandwidth", "200", "--resolution", "100", "--origin", *map(str, origin), "--out", str(out),
+            "--plot", str(plot), "--chart", str(cell)]  # fmt: skip
+    assert main(argv) == 0
+    result = json.loads(capsys.readouterr().out)
+    assert result["vessels"] == 8 and result["kept"]["unknown_draught_excluded"] == 0
+    assert 0 < result["kept"]["draught_at_least_min"] < result["kept"]["in_speed_range"]
+    grid = DensityGrid.load_npz(out)
+    assert (grid.origin_lat, grid.origin_lon) == tuple(origin) and plot.stat().st_size > 50_000

@@ -7,8 +7,8 @@ import json
 
 import numpy as np
 import pytest
-from conftest import shared_data
 
+from data_paths import shared_data
 from garrt_ais_sim.ais_parquet import write_parquet
 from garrt_ais_sim.ais_readers import read_ais
 from garrt_planner.cli import main

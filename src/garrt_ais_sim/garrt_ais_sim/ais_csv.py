@@ -2,7 +2,8 @@
 
 Both formats carry the vessel's static columns (draught, length, ship type) on each row; rows that
 know them also become static reports, so the join fills the vessel's other rows. Rows with the
-wrong number of fields or values that are not numbers are counted as garbled and skipped.
+wrong number of fields or without a valid MMSI are counted as garbled and skipped; rows whose
+position is empty or not a number count as no_position; other fields that are not numbers are unknown.
 """
 
 from __future__ import annotations
@@ -128,6 +129,11 @@ def _read_table(path: Path, fmt: _CsvFormat, summary: ReadSummary) -> pa.Table:
     wanted += [fmt.draught, fmt.length, fmt.ship_type, fmt.nav_status]
     if fmt is DMA_FORMAT:
         wanted.append("Type of mobile")
+    with open(path, encoding="utf-8", errors="replace") as stream:
+        header = [name.strip() for name in stream.readline().rstrip("\r\n").split(",")]
+    missing = [name for name in wanted if name not in header]
+    if missing:
+        raise InputError(f"{path}: {fmt.name} header lacks the columns {missing}")
     convert = pacsv.ConvertOptions(
         include_columns=wanted,
         timestamp_parsers=[fmt.time_format],
@@ -137,9 +143,7 @@ def _read_table(path: Path, fmt: _CsvFormat, summary: ReadSummary) -> pa.Table:
     parse = pacsv.ParseOptions(invalid_row_handler=skip_bad_row)
     try:
         return pacsv.read_csv(path, parse_options=parse, convert_options=convert)
-    except pa.ArrowInvalid as error:
-        if "column" in str(error).lower() and "not" in str(error).lower() and "exist" in str(error).lower():
-            raise InputError(f"{path}: not a {fmt.name} file: {error}") from error
+    except pa.ArrowInvalid:
         # a value of the wrong type somewhere: read text and convert column by column, tolerantly
         text_types = {name: pa.string() for name in wanted}
         convert = pacsv.ConvertOptions(
