@@ -286,9 +286,12 @@ class RRTStar:
 
     def _rewire(self, new: int, near: np.ndarray) -> None:
         near = near[near != self.parent[new]]
+        p = self.pos[new]
+        # the lower bound w2 * length filters before the exact (density) cost is evaluated
+        reach = self.cost.lower_bound(np.hypot(*(self.pos[near] - p).T))
+        near = near[self.node_cost[new] + reach < self.node_cost[near] - 1e-9]
         if not len(near):
             return
-        p = self.pos[new]
         edge = self.cost.edge_costs(_rows(p, len(near)), self.pos[near])
         better = self.node_cost[new] + edge < self.node_cost[near] - 1e-9
         if not better.any():
@@ -311,13 +314,14 @@ class RRTStar:
 
     def _insert_best(self, point: np.ndarray, candidates: np.ndarray) -> int:
         """BestParent + InsertNode: the cheapest feasible parent among the candidates, or -1."""
+        if math.isfinite(self.best_cost):  # informed pruning: no better path can pass here
+            reach = self.cost.lower_bound(np.hypot(*(self.pos[candidates] - point).T))
+            to_goal = self.cost.lower_bound(float(np.hypot(*(self.goal - point))))
+            candidates = candidates[self.node_cost[candidates] + reach + to_goal < self.best_cost]
+            if not len(candidates):
+                return -1
         edge = self.cost.edge_costs(self.pos[candidates], _rows(point, len(candidates)))
         total = self.node_cost[candidates] + edge
-        if (
-            math.isfinite(self.best_cost)
-            and total.min() + self.cost.lower_bound(float(np.hypot(*(self.goal - point)))) >= self.best_cost
-        ):
-            return -1  # cannot lie on a path better than the current best
         ok, heading, room = self._edges_from(candidates, point)
         if not ok.any():
             return -1
