@@ -100,3 +100,16 @@ def test_traffic_cli_on_the_chesapeake_chart(tmp_path, capsys):
     assert summary.positions == result["positions"] and summary.garbled == 0
     assert np.nanmax(records.draught) <= 10.0 and np.nanmin(records.draught) > 0
     assert main(["traffic", str(cell), "--out", str(cell), "--vessels", "1"]) == 2
+
+
+def test_traffic_cli_on_the_synthetic_strait(tmp_path, capsys, monkeypatch):
+    monkeypatch.setenv("GARRT_CACHE", str(tmp_path / "cache"))  # where the synthetic chart is generated
+    out = tmp_path / "strait.nmea"
+    assert (
+        main(["traffic", "--synthetic", "--out", str(out), "--vessels", "6", "--seed", "1", "--hours", "1"])
+        == 0
+    )
+    result = json.loads(capsys.readouterr().out)
+    records, summary = read_ais([out])
+    assert result["vessels"] == summary.vessels == 6 and summary.positions == result["positions"] > 100
+    assert main(["traffic", "--out", str(out)]) == 2  # neither a chart nor --synthetic

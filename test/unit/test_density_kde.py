@@ -139,6 +139,7 @@ def test_cache_reuses_until_an_input_or_parameter_changes(tmp_path):
     assert not reused and first.positions > 0
     again, reused = cached_density_grid(tmp_path / "cache", [path], params)
     assert reused and np.array_equal(again.values, first.values)
+    assert again.metadata["inputs_key"] == first.metadata["inputs_key"]
     _, reused = cached_density_grid(
         tmp_path / "cache", [path], DensityParams(**{**params.as_dict(), "bandwidth_m": 400.0})
     )

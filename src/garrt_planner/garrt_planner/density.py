@@ -23,7 +23,7 @@ from garrt_ais_sim.ais_readers import read_ais
 from garrt_ais_sim.ais_records import KNOT_M_S, AisRecords
 from garrt_enc.errors import InputError
 from garrt_enc.local_frame import LocalFrame
-from garrt_planner.density_grid import DensityGrid
+from garrt_planner.density_grid import DensityGrid, inputs_key
 
 # Speed range V of the paper (0.5 kn < SOG < 50 kn): leaves out drifting buoys, moored vessels and
 # fast rescue craft.
@@ -381,6 +381,7 @@ def build_density_grid_from_files(
     records, summary = read_ais(paths)
     read_s = time.perf_counter() - start
     grid, report = build_density_grid(records, params)
+    grid.metadata["inputs_key"] = inputs_key(paths, params.as_dict())
     report["timings_s"] = {"read": read_s, **report["timings_s"]}
     report["summary"] = summary.as_dict()
     return grid, report

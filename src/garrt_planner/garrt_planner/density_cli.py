@@ -14,6 +14,7 @@ from pathlib import Path
 from garrt_ais_sim.ais_records import KNOT_M_S
 from garrt_enc.errors import InputError
 from garrt_planner.density import BANDWIDTH_SELECTORS, SOG_MAX_KN, SOG_MIN_KN, DensityParams
+from garrt_planner.density_grid import inputs_key
 
 
 def register(parser: argparse.ArgumentParser) -> None:
@@ -100,6 +101,7 @@ def run(args: argparse.Namespace) -> int:
     else:
         grids, report, positions = _build_numpy(inputs, variants)
     grid = grids[draughts.index(args.min_draught)]
+    grid.metadata["inputs_key"] = inputs_key(inputs, variants[draughts.index(args.min_draught)].as_dict())
     grid.save_npz(args.out)
     timings = dict(report["timings_s"])
     if args.plot:

@@ -227,7 +227,6 @@ def cached_density_grid(
         except InputError:
             pass  # a damaged cache entry is rebuilt
     grid, _ = build_density_grid_from_files(paths, params)
-    grid.metadata["inputs_key"] = key
     cache_dir.mkdir(parents=True, exist_ok=True)
     grid.save_npz(path)
     return grid, False
