@@ -143,5 +143,7 @@ def set_parameters(probe: Probe, node_name: str, **values: Any) -> list:
     from rcl_interfaces.srv import SetParameters
     from rclpy.parameter import Parameter
 
-    request = SetParameters.Request(parameters=[Parameter(k, value=v).to_parameter_msg() for k, v in values.items()])
+    request = SetParameters.Request(
+        parameters=[Parameter(k, value=v).to_parameter_msg() for k, v in values.items()]
+    )
     return probe.call(SetParameters, f"/{node_name}/set_parameters", request).results

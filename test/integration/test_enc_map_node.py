@@ -4,10 +4,10 @@ from __future__ import annotations
 
 import pytest
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
-from garrt_msgs.msg import NavigableArea
 from visualization_msgs.msg import MarkerArray
 
 from data_paths import shared_data
+from garrt_msgs.msg import NavigableArea
 from ros_harness import LATCHED, set_parameters
 
 pytestmark = pytest.mark.integration
@@ -23,8 +23,11 @@ def _diagnostic(probe, accept) -> DiagnosticStatus:
 
 def test_late_subscriber_gets_the_area_and_a_new_draught_republishes(launch, probe):
     cell = shared_data("enc/US4MD81M/US4MD81M.000")
-    node = launch("garrt_enc", "enc_map_node",
-                  parameters={"chart_paths": [str(cell)], "draught_m": 5.0, "geofilter": GEOFILTER})
+    node = launch(
+        "garrt_enc",
+        "enc_map_node",
+        parameters={"chart_paths": [str(cell)], "draught_m": 5.0, "geofilter": GEOFILTER},
+    )
     # Subscribe only once the area is out: transient-local QoS must still deliver it.
     _diagnostic(probe, lambda s: s.name.startswith("enc_map_node") and s.level == DiagnosticStatus.OK)
     shallow = probe.wait_for_message(NavigableArea, "navigable_area", qos=LATCHED)
@@ -53,7 +56,9 @@ def test_bad_input_is_reported_and_the_node_stays_up(launch, probe, tmp_path):
     assert not refused.successful and "draught_m" in refused.reason
 
     cell = shared_data("enc/US4MD81M/US4MD81M.000")
-    assert set_parameters(probe, "enc_map_node", chart_paths=[str(cell)], geofilter=[10.0, 55.0, 10.1, 55.1])[0].successful
+    assert set_parameters(probe, "enc_map_node", chart_paths=[str(cell)], geofilter=[10.0, 55.0, 10.1, 55.1])[
+        0
+    ].successful
     _diagnostic(probe, lambda s: s.level == DiagnosticStatus.ERROR and "geofilter" in s.message.lower())
 
     assert set_parameters(probe, "enc_map_node", geofilter=GEOFILTER)[0].successful

@@ -6,9 +6,9 @@ import json
 from pathlib import Path
 
 import numpy as np
-from conftest import shared_data
 from rosbags.rosbag2 import Reader
 
+from data_paths import shared_data
 from garrt_ais_sim import ros_types
 from garrt_ais_sim.ais_readers import read_ais
 from garrt_ais_sim.bag_io import AIS_REPORT_TYPE

@@ -5,12 +5,12 @@ from __future__ import annotations
 import numpy as np
 import pytest
 import shapely
-from conftest import shared_data
 from hypothesis import given, settings
 from hypothesis import strategies as st
 from pyogrio import raw
 from pyproj import Transformer
 
+from data_paths import shared_data
 from garrt_enc.area_builder import build_navigable_area, union_of_tiles
 from garrt_enc.chart_reader import read_charts
 from garrt_enc.errors import InputError

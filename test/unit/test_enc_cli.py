@@ -7,8 +7,8 @@ import json
 import numpy as np
 import pytest
 import shapely
-from conftest import shared_data
 
+from data_paths import shared_data
 from garrt_enc.local_frame import LocalFrame
 from garrt_planner.cli import main
 

@@ -5,8 +5,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 import shapely
-from conftest import shared_data
 
+from data_paths import shared_data
 from garrt_enc.area_builder import build_navigable_area
 from garrt_enc.chart_reader import read_charts
 from garrt_enc.triangulation import triangle_areas, triangulate
