@@ -222,3 +222,38 @@ def test_malformed_messages_leave_the_node_up(launch, probe):
     plan = _run_until_plan(probe, scenario, area, lambda p: p.status == WaypointSequence.SUCCESS)
     assert plan.encounter == WaypointSequence.HEAD_ON
     assert planner.alive, planner.output()
+
+
+def test_plan_path_answers_what_if_requests_and_refuses_bad_ones(launch, probe):
+    from visualization_msgs.msg import MarkerArray
+
+    from garrt_enc.local_frame import LocalFrame
+    from garrt_msgs.msg import Waypoint
+    from garrt_msgs.srv import PlanPath
+
+    scenario, from_message = _scenario("chesapeake_head_on")
+    _start(launch, probe, scenario, publish_tree=True)
+    area = probe.wait_for_message(NavigableArea, "navigable_area", timeout_s=60)
+    frame = LocalFrame(area.origin_latitude, area.origin_longitude)
+    goal_east, goal_north = frame.to_local(scenario.goal[1], scenario.goal[0])
+    request = PlanPath.Request(
+        own_ship=_state(scenario.own_ship, frame, 0),
+        turning_radius=float(scenario.own_ship.turning_radius_m),
+        goal=Waypoint(north=float(goal_north), east=float(goal_east)),
+        targets=[_state(t, frame, t.mmsi) for t in scenario.targets],
+    )
+    reply = probe.call(PlanPath, "plan_path", request, timeout_s=30)
+    assert reply.plan.status == WaypointSequence.SUCCESS and reply.plan.encounter == WaypointSequence.HEAD_ON
+    _verify(reply.plan, scenario, area, from_message)
+
+    request.goal = Waypoint(north=float(goal_north), east=float(goal_east) + 50_000.0)  # far inland
+    assert probe.call(PlanPath, "plan_path", request).plan.status == WaypointSequence.GOAL_NOT_NAVIGABLE
+    request.own_ship.speed = math.nan
+    assert probe.call(PlanPath, "plan_path", request).plan.status == WaypointSequence.INVALID_INPUT
+
+    # The node's own encounter plan comes with the search tree in its markers, as asked.
+    _run_until_plan(probe, scenario, area, lambda p: p.status == WaypointSequence.SUCCESS)
+    markers = probe.wait_for_message(
+        MarkerArray, "planner/markers", accept=lambda m: any(k.ns == "plan/tree" for k in m.markers)
+    )
+    assert {"plan/path", "plan/target_domains", "plan/tree"} <= {k.ns for k in markers.markers}
