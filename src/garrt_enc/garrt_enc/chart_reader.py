@@ -132,7 +132,10 @@ class _LayerReader:
                     f"(fields: {', '.join(fields)})"
                 )
             attribute = None  # a hazard without VALSOU: its depth is unknown
-        geometries = shapely.from_wkb(wkb) if wkb is not None else np.array([], dtype=object)
+        try:  # GEOS refuses some rings outright (unclosed, fewer than 4 points)
+            geometries = shapely.from_wkb(wkb) if wkb is not None else np.array([], dtype=object)
+        except shapely.errors.GEOSException as error:
+            raise InputError(f"{self.path}: layer {layer} has a malformed geometry ({error})") from error
         value = np.full(len(geometries), np.nan)
         if attribute is not None:
             try:  # nulls arrive as None in object columns: unknown depth
