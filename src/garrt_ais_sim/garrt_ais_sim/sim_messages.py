@@ -1,0 +1,91 @@
+"""Translations between garrt_msgs and the simulation core: ship states, AIS reports, waypoints, time."""
+
+from __future__ import annotations
+
+import math
+
+from builtin_interfaces.msg import Time
+from rosgraph_msgs.msg import Clock
+
+from garrt_ais_sim.track_controller import Waypoint
+from garrt_ais_sim.traffic_scenario import TargetState, TrafficReport
+from garrt_ais_sim.vessel_model import ShipState
+from garrt_msgs.msg import AisReport, VesselState, WaypointSequence
+
+MAP_FRAME = "map"
+_NS = 1_000_000_000
+AIS_NAV_STATUS_NOT_DEFINED = 15  # ITU-R M.1371 navigational status "not defined"
+
+
+def time_message(seconds: float) -> Time:
+    """builtin_interfaces/Time of a time in seconds (POSIX or simulated)."""
+    nanoseconds = max(0, round(seconds * _NS))
+    return Time(sec=nanoseconds // _NS, nanosec=nanoseconds % _NS)
+
+
+def clock_message(seconds: float) -> Clock:
+    return Clock(clock=time_message(seconds))
+
+
+def own_ship_message(
+    state: ShipState, stamp: Time, mmsi: int, length_m: float, draught_m: float, beam_m: float = math.nan
+) -> VesselState:
+    msg = VesselState(
+        mmsi=mmsi,
+        north=state.north,
+        east=state.east,
+        course=state.course,
+        speed=state.speed,
+        heading=state.course,  # the model has no drift: heading = course
+        length=length_m,
+        beam=beam_m,
+        draught=draught_m,
+    )
+    msg.header.frame_id, msg.header.stamp = MAP_FRAME, stamp
+    return msg
+
+
+def target_message(state: TargetState, stamp: Time) -> VesselState:
+    msg = VesselState(
+        mmsi=state.mmsi,
+        north=state.north,
+        east=state.east,
+        course=state.course,
+        speed=state.speed,
+        heading=state.heading,
+        length=state.length,
+        beam=math.nan,
+        draught=math.nan,
+    )
+    msg.header.frame_id, msg.header.stamp = MAP_FRAME, stamp
+    return msg
+
+
+def ais_report_message(report: TrafficReport) -> AisReport:
+    """An AIS report stamped with its own (simulated) time."""
+    msg = AisReport(
+        mmsi=report.mmsi,
+        latitude=report.lat,
+        longitude=report.lon,
+        sog=report.sog,
+        cog=report.cog,
+        heading=report.heading,
+        draught=report.draught,
+        length=report.length,
+        ship_type=report.ship_type,
+        navigational_status=report.nav_status
+        if 0 <= report.nav_status <= AIS_NAV_STATUS_NOT_DEFINED
+        else AIS_NAV_STATUS_NOT_DEFINED,
+    )
+    msg.header.frame_id, msg.header.stamp = MAP_FRAME, time_message(report.t)
+    return msg
+
+
+def waypoints_from_message(msg: WaypointSequence) -> list[Waypoint]:
+    """The plan's waypoints; [] when it carries none or any is not finite (nothing to follow)."""
+    waypoints = [Waypoint(w.north, w.east, w.acceptance_radius) for w in msg.waypoints]
+    if not all(math.isfinite(v) for w in waypoints for v in w) or any(
+        w.acceptance_radius < 0 for w in waypoints
+    ):
+        return []
+    return waypoints
