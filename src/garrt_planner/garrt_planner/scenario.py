@@ -200,8 +200,11 @@ def load_scenario(path: str | Path) -> Scenario:
         data = yaml.safe_load(file.read_text())
     except OSError as error:
         raise InputError(f"cannot read scenario {file}: {error.strerror or error}") from error
-    except yaml.YAMLError as error:
-        raise InputError(f"{file}: not valid YAML: {error}") from error
+    except yaml.YAMLError as error:  # one line: where and what, without PyYAML's excerpt
+        mark = getattr(error, "problem_mark", None)
+        where = f" at line {mark.line + 1}, column {mark.column + 1}" if mark else ""
+        problem = getattr(error, "problem", None) or str(error).splitlines()[0]
+        raise InputError(f"{file}: not valid YAML{where}: {problem}") from error
     _check_keys(data, _TOP, _REQUIRED_TOP, "scenario", file)
     chart = {**CHART_DEFAULTS, **_section(data["chart"], _SCHEMA["chart"], "chart", file)}
     if ("cells" in chart) == ("synthetic" in chart):
