@@ -164,6 +164,8 @@ def verify_plan(scenario: Scenario, plan: dict, area=None) -> list[Violation]:
         lat = np.array([w["lat"] for w in waypoints], float)
     except (KeyError, TypeError, ValueError) as error:
         return [Violation("plan", f"waypoints need numeric lat and lon: {error}")]
+    if not (np.isfinite(lon).all() and np.isfinite(lat).all()):
+        return [Violation("plan", "a waypoint has a null, NaN or infinite lat or lon")]
     area = area if area is not None else load_area(scenario, simplify=False)
     problem = build_problem(scenario, area)
     points = np.column_stack(area.frame.to_local(lon, lat))
