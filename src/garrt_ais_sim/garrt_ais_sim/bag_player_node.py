@@ -62,7 +62,7 @@ class BagPlayerNode(Node):
         declare_parameters(self, PARAMETERS)
         self._values = parameter_values(self, PARAMETERS)
         self._status = NodeStatus(self, "bag_player_node: bag playback")
-        self._publishers = {}
+        self._topic_publishers = {}
         self._messages: Iterator | None = None
         self._pending = None  # the next message, read ahead
         self._played = 0
@@ -104,7 +104,7 @@ class BagPlayerNode(Node):
             durability=DurabilityPolicy.VOLATILE,
         )
         for topic in self._topics:
-            self._publishers[topic] = self.create_publisher(
+            self._topic_publishers[topic] = self.create_publisher(
                 message_class(topics[topic]), relative_topic(topic), qos
             )
         self._count = sum(t["message_count"] for t in info["topics"] if t["name"] in self._topics)
@@ -127,7 +127,7 @@ class BagPlayerNode(Node):
         if now < self._waiting_since:
             return False
         wait = self._values["wait_for_subscribers_s"]
-        subscribed = all(p.get_subscription_count() > 0 for p in self._publishers.values())
+        subscribed = all(p.get_subscription_count() > 0 for p in self._topic_publishers.values())
         return subscribed or now >= self._waiting_since + wait
 
     def _bag_time_ns(self) -> int:
@@ -145,7 +145,7 @@ class BagPlayerNode(Node):
         now_ns = self._bag_time_ns()
         while self._pending is not None and self._pending[2] <= now_ns:
             topic, _, _, raw = self._pending
-            self._publishers[topic].publish(bytes(raw))
+            self._topic_publishers[topic].publish(bytes(raw))
             self._played += 1
             self._pending = next(self._messages, None)
         if self._pending is None:
