@@ -155,6 +155,20 @@ def _plan(problem: PlanningProblem, params: PlannerParameters) -> PlanResult:
 
     give_way = sorted((a for a in assessments if a.encounter in GIVE_WAY), key=lambda a: a.tcpa_s)
     at_risk = [a for a in assessments if a.at_risk]
+    feasibility = Feasibility(area, own, list(problem.targets), side_rules(assessments))
+    start_body = feasibility.target_set.body_points(np.array([[own.east, own.north]]), np.zeros(1))
+    inside = np.flatnonzero(points_in_domains(start_body, feasibility.semi_axes)[:, 0])
+    # No search can start inside a domain, and standing on inside an at-risk target's is no answer.
+    blocking = [i for i in inside if give_way or problem.plan_without_risk or assessments[i].at_risk]
+    if blocking:
+        first = assessments[blocking[0]]
+        result.status, result.encounter, result.target_mmsi = (
+            Status.NO_PATH,
+            first.encounter,
+            first.target.mmsi,
+        )
+        result.message = f"own ship is already inside the comfort zone of target {first.target.mmsi}"
+        return result
     if not give_way:
         if at_risk:
             status, why = Status.STAND_ON, "own ship is the stand-on vessel: keep course and speed"
@@ -169,15 +183,6 @@ def _plan(problem: PlanningProblem, params: PlannerParameters) -> PlanResult:
     else:
         result.encounter, result.target_mmsi = give_way[0].encounter, give_way[0].target.mmsi
 
-    feasibility = Feasibility(area, own, list(problem.targets), side_rules(assessments))
-    start_body = feasibility.target_set.body_points(np.array([[own.east, own.north]]), np.zeros(1))
-    inside = np.flatnonzero(points_in_domains(start_body, feasibility.semi_axes)[:, 0])
-    if len(inside):
-        result.status = Status.NO_PATH
-        result.message = (
-            f"own ship is already inside the comfort zone of target {problem.targets[inside[0]].mmsi}"
-        )
-        return result
     sampler = area.triangulation_sampler() if params.sampler == "triangulation" else area.rejection_sampler()
     search = RRTStar(feasibility, cost, sampler, problem.goal, params.search).run()
     result.search, result.iterations = search, search.iterations
