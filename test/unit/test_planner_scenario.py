@@ -7,8 +7,8 @@ from pathlib import Path
 
 import pytest
 import yaml
-from conftest import REPO, shared_data
 
+from data_paths import REPO, shared_data
 from garrt_enc.errors import InputError
 from garrt_planner.cli import main
 from garrt_planner.scenario import load_scenario

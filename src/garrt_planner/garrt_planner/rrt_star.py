@@ -30,7 +30,7 @@ from garrt_planner.kinematics import wrap_angle
 TRIANGULATION_SAMPLE_S = 0.07e-6  # area-weighted triangle + barycentric draw
 POINT_IN_WATER_TEST_S = 0.5e-6  # vectorised shapely.contains_xy per point
 BRUTE_FORCE_NODES = 256  # below this many nodes a numpy scan beats the grid's rings
-NEAREST_RINGS = 2  # grid rings searched before falling back to a full scan
+NEAREST_RINGS = 1  # grid rings searched before falling back to a full scan
 
 
 def rrt_star_gamma(area_m2: float) -> float:
