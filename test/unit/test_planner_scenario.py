@@ -114,3 +114,22 @@ def test_plan_refuses_to_overwrite_the_scenario_and_reports_bad_positions(tmp_pa
     out = tmp_path / "plan.json"
     assert main(["plan", str(_write(tmp_path, data, "shallow.yaml")), "--out", str(out)]) == 1
     assert json.loads(out.read_text())["status"] == "GOAL_NOT_NAVIGABLE"
+
+
+def test_plan_with_a_density_from_simulated_traffic(tmp_path):
+    chart = str(shared_data("enc/US4MD81M/US4MD81M.000"))
+    traffic = tmp_path / "traffic.nmea"
+    assert main(["traffic", chart, "--geofilter", "-76.50", "38.66", "-76.38", "38.84", "--vessels", "30",
+                 "--out", str(traffic)]) == 0  # fmt: skip
+    data = _scenario_dict()
+    data["density"] = {"ais": ["traffic.nmea"], "bandwidth_m": 200, "resolution_m": 50}
+    scenario = _write(tmp_path, data)
+    out = tmp_path / "plan.json"
+    assert (
+        main(["plan", str(scenario), "--out", str(out), "--plot", str(tmp_path / "p.png"), "--plot-shortest"])
+        == 0
+    )
+    doc = json.loads(out.read_text())
+    assert "w1 has no effect" not in doc["message"]
+    assert doc["cost"] > doc["length_m"]  # the density term counts (w1 = w2 = 1)
+    assert main(["verify", str(scenario), str(out)]) == 0

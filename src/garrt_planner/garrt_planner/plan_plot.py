@@ -78,7 +78,7 @@ def plot_plan(
     ax.set_ylim(y0, y1)
     format_axes_km(ax)
     ax.set_title(title or f"{result.status.name}: cost {result.cost:.0f}, {result.iterations} iterations")
-    ax.legend(loc="best", fontsize=7)
+    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.09), ncol=2, fontsize=7)
     fig.tight_layout()
     path = Path(path)
     fig.savefig(path, dpi=130)
