@@ -7,13 +7,22 @@ from pathlib import Path
 
 import pytest
 
-from data_paths import shared_data
-
 REPO = Path(__file__).resolve().parents[1]
 
 # The cores are plain Python: unit tests import them from the source tree, no build needed.
-for package in ("garrt_enc", "garrt_ais_sim", "garrt_planner"):
-    sys.path.insert(0, str(REPO / "src" / package))
+# Test helpers (data_paths, ros_harness) are imported by name; test modules themselves are imported
+# by path (--import-mode=importlib), so two test files may share a basename.
+for path in (
+    "src/garrt_enc",
+    "src/garrt_ais_sim",
+    "src/garrt_planner",
+    "test",
+    "test/unit",
+    "test/integration",
+):
+    sys.path.insert(0, str(REPO / path))
+
+from data_paths import shared_data  # noqa: E402
 
 
 @pytest.fixture
