@@ -175,10 +175,14 @@ def _plan(problem: PlanningProblem, params: PlannerParameters) -> PlanResult:
             result.encounter, result.target_mmsi = at_risk[0].encounter, at_risk[0].target.mmsi
         else:
             status, why = Status.NO_RISK, "no target poses a risk"
-        if not problem.plan_without_risk or status == Status.STAND_ON:
+        route = _route_points(problem)
+        route_in_water = bool(area.covers_segments(route[:-1], route[1:]).all())
+        if route_in_water and (not problem.plan_without_risk or status == Status.STAND_ON):
             result.status, result.message = status, why + ": the waypoints are the nominal route"
-            _result_with_points(result, problem, _route_points(problem), cost)
+            _result_with_points(result, problem, route, cost)
             return result
+        if not route_in_water:  # never hand out a route across land or shallow water: search one
+            why += "; the nominal route leaves the navigable area"
         result.status = status
     else:
         result.encounter, result.target_mmsi = give_way[0].encounter, give_way[0].target.mmsi
@@ -202,6 +206,6 @@ def _plan(problem: PlanningProblem, params: PlannerParameters) -> PlanResult:
     result.message = (
         f"path of {result.length_m:.0f} m, {len(points)} waypoints; give way to: {rules}"
         if result.status == Status.SUCCESS
-        else f"no target poses a risk: planned route of {result.length_m:.0f} m"
+        else f"{why}: planned route of {result.length_m:.0f} m"
     )
     return result
