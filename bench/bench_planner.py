@@ -172,8 +172,11 @@ def rates(area, density, exact_path: np.ndarray) -> dict:
                                                               "turning_radius": 500.0, "course": first_leg}}  # fmt: skip
     for name, kw in cases.items():
         progress(f"iterations per second, {name}")
+        cpu = time.process_time()
         result = run_planner(area, 1, None, iterations=RATE_ITERATIONS, **kw)
+        cpu = time.process_time() - cpu
         out[name] = {"iterations_per_s": result.iterations / result.search.planning_time_s,
+                     "iterations_per_cpu_s": result.iterations / cpu,
                      "first_solution_s": result.first_solution_s, "nodes": result.search.nodes}  # fmt: skip
     return out
 
@@ -227,7 +230,11 @@ def main() -> int:
     optimum, exact_path = shortest_path(area.geometry, START, GOAL)
     progress(f"exact optimum {optimum:.1f} m (straight line {np.linalg.norm(GOAL - START):.1f} m)")
     results = {
-        "machine": {"cpus": os.cpu_count(), "python": platform.python_version()},
+        "machine": {
+            "cpus": os.cpu_count(),
+            "python": platform.python_version(),
+            "load_average": os.getloadavg(),
+        },
         "problem": {
             "cell": CELL.name,
             "geofilter": GEOFILTER,

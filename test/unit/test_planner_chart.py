@@ -50,8 +50,8 @@ def test_random_plans_on_the_real_chart_pass_the_verifier(areas, seed, course, w
     if result.status == Status.NO_PATH:
         assert result.points is None and result.waypoints == []
         return
-    if result.status == Status.STAND_ON:  # the target gives way: own ship keeps to the nominal route
-        assert np.allclose(result.points, [start, goal]) and result.iterations == 0
+    if result.status == Status.STAND_ON and result.iterations == 0:  # keeps to the (straight) nominal route
+        assert np.allclose(result.points, [start, goal]) and raw.covers_segments(start, goal).all()
         return
     violations = verify_points(result.points, own, tuple(goal), raw.geometry, targets, result.status.name)
     assert violations == [], [str(v) for v in violations]

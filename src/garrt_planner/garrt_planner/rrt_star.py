@@ -284,16 +284,11 @@ class RRTStar:
         self.length[moved] += shift
         return True
 
-    def _rewire(self, new: int, near: np.ndarray) -> None:
-        near = near[near != self.parent[new]]
+    def _rewire(self, new: int, near: np.ndarray, edge: np.ndarray) -> None:
+        """ReWire: near nodes reached more cheaply through `new`; `edge` holds the edge costs to them
+        (the same segments as BestParent's, as the cost of an edge does not depend on its direction)."""
         p = self.pos[new]
-        # the lower bound w2 * length filters before the exact (density) cost is evaluated
-        reach = self.cost.lower_bound(np.hypot(*(self.pos[near] - p).T))
-        near = near[self.node_cost[new] + reach < self.node_cost[near] - 1e-9]
-        if not len(near):
-            return
-        edge = self.cost.edge_costs(_rows(p, len(near)), self.pos[near])
-        better = self.node_cost[new] + edge < self.node_cost[near] - 1e-9
+        better = (self.node_cost[new] + edge < self.node_cost[near] - 1e-9) & (near != self.parent[new])
         if not better.any():
             return
         cand, edge = near[better], edge[better]
@@ -312,21 +307,21 @@ class RRTStar:
                 new, int(cand[k]), float(edge[k]), float(heading[k]), float(dist[k] - wheel_over[k])
             )
 
-    def _insert_best(self, point: np.ndarray, candidates: np.ndarray) -> int:
-        """BestParent + InsertNode: the cheapest feasible parent among the candidates, or -1."""
-        if math.isfinite(self.best_cost):  # informed pruning: no better path can pass here
+    def _insert_best(self, point: np.ndarray, candidates: np.ndarray) -> tuple[int, np.ndarray | None]:
+        """BestParent + InsertNode: the cheapest feasible parent among the candidates (-1 if none),
+        and the edge costs from all candidates (None when pruned before they were computed)."""
+        if math.isfinite(self.best_cost):  # informed pruning, on the lower bound before exact costs
             reach = self.cost.lower_bound(np.hypot(*(self.pos[candidates] - point).T))
             to_goal = self.cost.lower_bound(float(np.hypot(*(self.goal - point))))
-            candidates = candidates[self.node_cost[candidates] + reach + to_goal < self.best_cost]
-            if not len(candidates):
-                return -1
+            if (self.node_cost[candidates] + reach).min() + to_goal >= self.best_cost:
+                return -1, None  # no better path can pass here
         edge = self.cost.edge_costs(self.pos[candidates], _rows(point, len(candidates)))
         total = self.node_cost[candidates] + edge
         ok, heading, room = self._edges_from(candidates, point)
         if not ok.any():
-            return -1
+            return -1, edge
         k = int(np.flatnonzero(ok)[total[ok].argmin()])
-        return self._add(point, int(candidates[k]), float(edge[k]), float(heading[k]), float(room[k]))
+        return self._add(point, int(candidates[k]), float(edge[k]), float(heading[k]), float(room[k])), edge
 
     # --- the loop -------------------------------------------------------------------------------
     def _extend(self, sample: np.ndarray, nearest: int) -> int:
@@ -340,22 +335,22 @@ class RRTStar:
         to_goal = float(np.hypot(*(new_point - self.goal)))
         if to_goal <= 1e-9 and self.goal_index >= 0:
             return -1
-        near = self._near(new_point, self._radius())
+        near = self._near(new_point, self._radius())  # the grid never holds the goal node
         candidates = near if nearest in near else np.append(near, nearest)
-        if self.goal_index >= 0:
-            candidates = candidates[candidates != self.goal_index]
-        new = self._insert_best(new_point, candidates)
+        new, edge = self._insert_best(new_point, candidates)
         if new < 0:
             return -1
         if to_goal <= 1e-9:
             self.goal_index = new
             return new
         self.grid.insert(new, new_point[0], new_point[1])
+        edge = edge[: len(near)]  # candidates start with the near nodes
         if self.goal_index >= 0 and to_goal <= self._radius():
             near = np.append(near, self.goal_index)
-        self._rewire(new, near)
+            edge = np.append(edge, self.cost.edge_costs(new_point, self.goal))
+        self._rewire(new, near, edge)
         if self.goal_index < 0 and to_goal <= step:
-            self.goal_index = self._insert_best(self.goal, np.union1d(self._near(self.goal, step), [new]))
+            self.goal_index, _ = self._insert_best(self.goal, np.union1d(self._near(self.goal, step), [new]))
         return new
 
     def run(self) -> SearchResult:
