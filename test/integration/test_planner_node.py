@@ -66,7 +66,8 @@ def _run_until_plan(probe, scenario, area_message, accept, targets=True) -> Wayp
     plans = probe.collect(WaypointSequence, "waypoints", LATCHED)
 
     def arrived() -> bool:
-        array.header.stamp = probe.node.get_clock().now().to_msg()
+        # Own ship and targets observed at the same time, as the scenario's time 0.
+        array.header.stamp = own.header.stamp = probe.node.get_clock().now().to_msg()
         own_pub.publish(own)
         targets_pub.publish(array)
         probe.executor.spin_once(timeout_sec=0.2)
@@ -96,7 +97,12 @@ def _verify(plan: WaypointSequence, scenario, area_message, from_message) -> Non
             own_n - tn - ts * math.cos(tc) * t
         ) * math.sin(tc)
         inside = (along / (4.0 * target.length_m)) ** 2 + (across / (1.6 * target.length_m)) ** 2 < 1.0
-        assert not inside.any(), f"own ship enters the 8L x 3.2L domain of target {target.mmsi}"
+        depth = float(
+            np.min((along / (4.0 * target.length_m)) ** 2 + (across / (1.6 * target.length_m)) ** 2)
+        )
+        assert not inside.any(), (
+            f"own ship enters the 8L x 3.2L domain of target {target.mmsi} (min r^2 {depth:.3f})"
+        )
 
 
 def _own_track(plan, scenario, samples: int = 4000):

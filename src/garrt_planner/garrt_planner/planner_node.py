@@ -65,6 +65,8 @@ LATCHED_GRIDS = QoSProfile(
     durability=DurabilityPolicy.TRANSIENT_LOCAL,
 )
 
+MAX_CLOCK_AHEAD_S = 5.0  # how far a sender's clock may run ahead of this node's before its stamps are refused
+
 PARAMETERS = [
     # own ship particulars (a VesselState's own length/draught win when it carries them)
     ParameterSpec("own_length_m", 180.0, "own ship length overall, m", minimum=1.0, maximum=500.0),
@@ -240,8 +242,12 @@ class PlannerNode(Node):
             self._own_msg = msg
 
     def _stamp_s(self, stamp) -> float:
-        seconds = stamp.sec + stamp.nanosec * 1e-9
-        return seconds if seconds > 0 else self._now_s()
+        """The stamp in seconds (now when unset); NaN, so the update is refused, when in the future:
+        a track stamped ahead of this clock would never go stale and would hide that MMSI's real reports."""
+        seconds, now = stamp.sec + stamp.nanosec * 1e-9, self._now_s()
+        if seconds <= 0:
+            return now
+        return seconds if seconds <= now + MAX_CLOCK_AHEAD_S else math.nan
 
     def _on_targets(self, msg: VesselStateArray) -> None:
         time_s = self._stamp_s(msg.header.stamp)
@@ -348,14 +354,16 @@ class PlannerNode(Node):
 
     def _assess(self) -> None:
         values = parameter_values(self, PARAMETERS)
-        now = self._now_s()
         with self._lock:
             area, own_msg = self._area, self._own_msg
-            self._tracks.drop_stale(now)
-            targets = self._tracks.vessels_at(now)
+            self._tracks.drop_stale(self._now_s())
             job = self._job
         if own_msg is None:
             return
+        # Plan time 0 is the time of the own ship's state: the targets are predicted to it.
+        now = self._stamp_s(own_msg.header.stamp)
+        with self._lock:
+            targets = self._tracks.vessels_at(now)
         if area is None:
             if self._last_situation != "no_chart":
                 self._last_situation = "no_chart"
