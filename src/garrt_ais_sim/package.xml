@@ -8,7 +8,6 @@
   <license>Apache-2.0</license>
 
   <exec_depend>rclpy</exec_depend>
-  <exec_depend>std_msgs</exec_depend>
   <exec_depend>rosgraph_msgs</exec_depend>
   <exec_depend>garrt_msgs</exec_depend>
   <exec_depend>garrt_enc</exec_depend>
@@ -17,6 +16,9 @@
   <exec_depend>python3-pyais-pip</exec_depend>
   <exec_depend>python3-rosbags-pip</exec_depend>
   <exec_depend>python3-pyarrow</exec_depend>
+  <exec_depend>builtin_interfaces</exec_depend>
+  <exec_depend>python3-scipy</exec_depend>
+  <exec_depend>python3-shapely</exec_depend>
   <test_depend>python3-pytest</test_depend>
 
   <export>

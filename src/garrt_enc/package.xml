@@ -15,10 +15,11 @@
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-shapely</exec_depend>
   <exec_depend>python3-pyproj</exec_depend>
-  <exec_depend>python3-gdal</exec_depend>
   <exec_depend>python3-matplotlib</exec_depend>
   <exec_depend>python3-triangle-pip</exec_depend>
   <exec_depend>python3-pyogrio-pip</exec_depend>
+  <exec_depend>diagnostic_msgs</exec_depend>
+  <exec_depend>rcl_interfaces</exec_depend>
   <test_depend>python3-pytest</test_depend>
 
   <export>
