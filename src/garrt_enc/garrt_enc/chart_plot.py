@@ -98,7 +98,11 @@ def draw_land(ax: plt.Axes, chart: ChartData, frame: LocalFrame, region: BaseGeo
 
 
 def draw_hazards(
-    ax: plt.Axes, chart: ChartData, frame: LocalFrame, required_depth_m: float, region=None
+    ax: plt.Axes,
+    chart: ChartData,
+    frame: LocalFrame,
+    required_depth_m: float,
+    region: BaseGeometry | None = None,
 ) -> None:
     """Hazards shallower than the required depth (or of unknown depth) as red crosses."""
     dangerous = ~(chart.valsou >= required_depth_m)
@@ -112,7 +116,7 @@ def draw_hazards(
 
 def draw_navigable_area(
     ax: plt.Axes, area: NavigableArea, colour: str = WATER_COLOUR, label: str | None = None
-):
+) -> PathCollection:
     """The navigable area filled (holes left empty), in its local frame."""
     label = label or f"navigable, depth >= {area.draught_m + area.clearance_m:g} m"
     return draw_polygons(

@@ -11,6 +11,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 from pyproj import Transformer
+from shapely.geometry.base import BaseGeometry
 
 
 @dataclass(frozen=True)
@@ -53,13 +54,13 @@ class LocalFrame:
         lon, lat = self._inverse.transform(np.asarray(east, float), np.asarray(north, float))
         return np.asarray(lon), np.asarray(lat)
 
-    def geometry_to_local(self, geometry):
+    def geometry_to_local(self, geometry: BaseGeometry) -> BaseGeometry:
         """A shapely geometry in lon/lat -> the same geometry in (east, north) metres."""
         import shapely
 
         return shapely.transform(geometry, lambda xy: np.column_stack(self.to_local(xy[:, 0], xy[:, 1])))
 
-    def geometry_to_geodetic(self, geometry):
+    def geometry_to_geodetic(self, geometry: BaseGeometry) -> BaseGeometry:
         """A shapely geometry in (east, north) metres -> the same geometry in lon/lat."""
         import shapely
 

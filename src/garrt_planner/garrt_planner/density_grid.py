@@ -13,11 +13,15 @@ import os
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 from scipy.ndimage import map_coordinates
 
 from garrt_enc.errors import InputError
+
+if TYPE_CHECKING:  # density imports this module for the grid type
+    from garrt_planner.density import DensityParams
 
 NPZ_FORMAT_VERSION = 1
 _NPZ_SCALARS = (
@@ -208,7 +212,7 @@ def inputs_key(paths: Sequence[str | Path], params: dict) -> str:
 
 
 def cached_density_grid(
-    cache_dir: str | Path, paths: Sequence[str | Path], params
+    cache_dir: str | Path, paths: Sequence[str | Path], params: DensityParams
 ) -> tuple[DensityGrid, bool]:
     """The grid for these AIS files and DensityParams, from cache_dir when nothing changed.
 

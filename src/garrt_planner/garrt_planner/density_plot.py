@@ -16,6 +16,7 @@ import numpy as np  # noqa: E402
 import shapely  # noqa: E402
 
 from garrt_enc.chart_plot import draw_depth_areas, draw_land, format_axes_km  # noqa: E402
+from garrt_enc.chart_reader import ChartData  # noqa: E402
 from garrt_enc.local_frame import LocalFrame  # noqa: E402
 from garrt_planner.density_grid import DensityGrid  # noqa: E402
 
@@ -32,7 +33,7 @@ def plot_draught_densities(
     grids: Sequence[DensityGrid],
     path: str | Path,
     positions_east_north: tuple[np.ndarray, np.ndarray] | None = None,
-    chart=None,
+    chart: ChartData | None = None,
     title: str = "",
 ) -> Path:
     """AIS positions (first panel) and one panel of F per grid, labelled with its minimum draught."""

@@ -7,6 +7,8 @@ own ship's projection onto it, and moves further along the route until it is in 
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 import numpy as np
 
 GOAL_SEARCH_STEP_M = 50.0
@@ -39,7 +41,9 @@ def point_at(route: np.ndarray, s: float) -> np.ndarray:
     return route[k] + u * (route[k + 1] - route[k])
 
 
-def goal_on_route(route: np.ndarray, own_position: np.ndarray, ahead_m: float, contains) -> np.ndarray | None:
+def goal_on_route(
+    route: np.ndarray, own_position: np.ndarray, ahead_m: float, contains: Callable[[float, float], bool]
+) -> np.ndarray | None:
     """The first navigable route point at least `ahead_m` along the route past the own ship.
 
     `contains(east, north) -> bool` tests navigability. Returns None when no such point exists
