@@ -53,6 +53,17 @@ SAMPLER_BUDGET_S = 4.0
 RESULTS = REPO / "bench" / "results"
 
 
+def finite_or_none(value):
+    """JSON without Infinity/NaN: a budget without a solution is null."""
+    if isinstance(value, dict):
+        return {k: finite_or_none(v) for k, v in value.items()}
+    if isinstance(value, list | tuple):
+        return [finite_or_none(v) for v in value]
+    if isinstance(value, float) and not np.isfinite(value):
+        return None
+    return value
+
+
 def progress(text: str) -> None:
     print(f"bench_planner: {text}", file=sys.stderr, flush=True)
 
@@ -250,6 +261,7 @@ def main() -> int:
         "samplers_uninformed": samplers(area, optimum),
     }
     results["wall_time_s"] = time.perf_counter() - start
+    results = finite_or_none(results)
     RESULTS.mkdir(parents=True, exist_ok=True)
     (RESULTS / "planner.json").write_text(json.dumps(results, indent=1) + "\n")
     plot(area, exact_path, run_planner(area, 1, 2.0, iterations=10**7), RESULTS / "planner.png")
