@@ -95,3 +95,23 @@ def test_stand_on_and_no_risk_keep_the_nominal_route(wide):
     result = plan(clear, params(iterations=500))
     assert result.status == Status.NO_RISK and result.iterations == 0
     assert np.allclose([(w.east, w.north) for w in result.waypoints], [(2000.0, 300.0), (2000.0, 11500.0)])
+
+
+def test_verifier_flags_domain_entries_and_wrong_passing_sides(wide):
+    from garrt_planner.verify import verify_points
+
+    own = own_ship(east=2000.0)
+    goal = (2000.0, 11500.0)
+    straight = np.array([[2000.0, 300.0], goal])
+    head_on = target(2000.0, 8000.0, 180.0, 10.0)
+    kinds = {v.kind for v in verify_points(straight, own, goal, wide.geometry, [head_on])}
+    assert "domain" in kinds  # straight through the oncoming ship
+    # a wide pass to the west: clear of the zone but starboard to starboard
+    west = np.array([[2000.0, 300.0], [1200.0, 3000.0], [1000.0, 9000.0], goal])
+    violations = verify_points(west, own, goal, wide.geometry, [head_on])
+    assert [v.kind for v in violations] == ["colregs"] and "port to port" in violations[0].message
+    # crossing from starboard: passing well ahead of the target is forbidden
+    crossing = target(3900.0, 3500.0, 270.0, 4.0)
+    ahead = np.array([[2000.0, 300.0], [1900.0, 5000.0], goal])
+    violations = verify_points(ahead, own_ship(east=2000.0, speed_kn=20.0), goal, wide.geometry, [crossing])
+    assert any(v.kind == "colregs" and "astern" in v.message for v in violations)
