@@ -171,7 +171,7 @@ class PlannerNode(Node):
         self._area = None
         self._grids: dict[float, object] = {}
         self._own_msg: VesselState | None = None
-        self._tracks = TargetTracks()
+        self._tracks = TargetTracks(self._value("track_timeout_s"))
         self._route_msg: np.ndarray | None = None  # (k, 2) east/north from nominal_route
         self._policy = ReplanPolicy()
         self._current: PlanResult | None = None
