@@ -1,0 +1,86 @@
+"""The `garrt sim` figure: chart, density, the own track, the targets' tracks with their domains at
+the closest approach, and every plan the planner published (lighter = earlier)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+from matplotlib.patches import PathPatch  # noqa: E402
+
+from garrt_enc.chart_plot import draw_depth_areas, draw_land, format_axes_km, polygon_path  # noqa: E402
+from garrt_enc.chart_reader import ChartData  # noqa: E402
+from garrt_planner.sim_report import SimRecord, target_pass  # noqa: E402
+from garrt_planner.sim_setup import SimSetup  # noqa: E402
+from garrt_planner.target_domain import domain_polygon  # noqa: E402
+
+MARGIN_M = 1000.0  # around the tracks and the goal
+
+
+def _view(record: SimRecord, setup: SimSetup) -> tuple[float, float, float, float]:
+    points = [setup.goal_local[None, :]]
+    if len(record.own):
+        points.append(record.own[:, [2, 1]])
+    points += [track[:, [2, 1]] for track in record.targets.values() if len(track)]
+    xy = np.vstack(points)
+    lo, hi = xy.min(axis=0) - MARGIN_M, xy.max(axis=0) + MARGIN_M
+    return lo[0], hi[0], lo[1], hi[1]
+
+
+def plot_simulation(path: Path, record: SimRecord, setup: SimSetup, chart: ChartData, summary: dict) -> Path:
+    x0, x1, y0, y1 = _view(record, setup)
+    width_in = 11.0
+    fig, ax = plt.subplots(figsize=(width_in, min(max(width_in * (y1 - y0) / (x1 - x0), 3.5), 12.0) + 2.5))
+    frame = setup.frame
+    draw_depth_areas(ax, chart, frame)
+    draw_land(ax, chart, frame)
+    if record.area is not None:
+        required = record.area.draught_m + record.area.clearance_m
+        ax.add_patch(PathPatch(polygon_path(record.area.geometry), facecolor="none", edgecolor="#08306b", lw=0.8,
+                               label=f"navigable, depth >= {required:g} m"))  # fmt: skip
+    if record.density is not None:
+        east, north = np.meshgrid(np.linspace(x0, x1, 300), np.linspace(y0, y1, 300))
+        f = record.density.values_at(east.ravel(), north.ravel()).reshape(east.shape)
+        mesh = ax.pcolormesh(
+            east, north, np.ma.masked_less(f, 1e-3), cmap="magma_r", alpha=0.45, shading="auto"
+        )
+        fig.colorbar(mesh, ax=ax, shrink=0.8, pad=0.01, label="normalised AIS density F [-]")
+    plans = [p for p in record.plans if len(p.waypoints)]
+    for i, plan in enumerate(plans):
+        shade = 0.25 + 0.75 * (i + 1) / len(plans)
+        ax.plot(plan.waypoints[:, 1], plan.waypoints[:, 0], "-", color=(0.1, 0.5, 0.1, shade), lw=0.9,
+                label=f"plans ({len(plans)})" if i == len(plans) - 1 else None)  # fmt: skip
+    for i, (mmsi, track) in enumerate(sorted(record.targets.items())):
+        colour = f"C{(i + 1) % 10}"
+        ax.plot(track[:, 2], track[:, 1], ":", color=colour, lw=1.2)
+        passed = target_pass(record.own, track, mmsi, setup.start_s) if len(record.own) else None
+        label = f"target {mmsi}"
+        if passed is not None:
+            ring = np.asarray(domain_polygon(passed.target_at_cpa, 0.0).exterior.coords)
+            ax.fill(ring[:, 0], ring[:, 1], color=colour, alpha=0.3)
+            ax.plot(*passed.own_at_cpa, "o", color=colour, ms=4)
+            label += f": CPA {passed.min_distance_m:.0f} m at {passed.t_cpa_s:.0f} s (domain drawn there)"
+        ax.plot(track[0, 2], track[0, 1], ">", color=colour, ms=7, label=label)
+    if len(record.own):
+        ax.plot(record.own[:, 2], record.own[:, 1], "-", color="k", lw=1.6, label="own track")
+        ax.plot(record.own[0, 2], record.own[0, 1], "s", color="C0", ms=8, label="own ship start")
+    ax.plot(*setup.goal_local, "*", color="C2", ms=14, label="goal")
+    ax.set_xlim(x0, x1)
+    ax.set_ylim(y0, y1)
+    format_axes_km(ax)
+    depth = summary.get("depth") or {}
+    keel = depth.get("min_depth_under_keel_m")
+    ax.set_title(
+        f"{setup.scenario.name}: {'goal reached' if summary['reached_goal'] else record.stop_reason}"
+        + (f", min depth under keel {keel:.1f} m" if keel is not None else ""),
+        fontsize=10,
+    )
+    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.12), ncol=3, fontsize=7, frameon=False)
+    fig.tight_layout()
+    fig.savefig(path, dpi=130)
+    plt.close(fig)
+    return path

@@ -1,0 +1,278 @@
+"""What a `garrt sim` run achieved, measured from what it recorded (ROS-free).
+
+Checks are made against the truth, not the planner's view: the targets' true recorded tracks, and
+the raw chart (unsimplified depth areas, land and hazards), not the navigable area the planner
+used. Every own-ship state (5 per simulated second) is checked:
+- each target's domain (the 8 L x 3.2 L ellipse of garrt_planner.target_domain, centred on the
+  target, along its course): the smallest scaled distance, below 1 inside;
+- the depth under the keel: the DRVAL1 of the depth areas under each point (the shallowest where
+  cells overlap) minus the draught, to be at least the clearance;
+- the time from the first give-way risk (garrt_planner.colregs on the recorded states) to the first
+  evasive plan (status SUCCESS).
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+import shapely
+
+from garrt_enc.chart_reader import ChartData
+from garrt_planner.colregs import GIVE_WAY, assess
+from garrt_planner.kinematics import OwnShip, Vessel
+from garrt_planner.sim_setup import SimSetup
+from garrt_planner.target_domain import domain_semi_axes
+
+RISK_SAMPLE_PERIOD_S = 1.0  # the encounter is assessed at this spacing of the own track
+REPORT_FILES = ("report.json", "report.png", "track.csv", "targets.csv")
+
+
+@dataclass(frozen=True)
+class PlanRecord:
+    t: float  # [s] simulated POSIX time of the plan (its header stamp)
+    status: str
+    encounter: str
+    target_mmsi: int
+    waypoints: np.ndarray  # (k, 3) north, east, acceptance radius [m]
+    message: str
+    planning_time_s: float
+
+
+@dataclass
+class SimRecord:
+    own: np.ndarray  # (k, 5) t, north, east, course, speed
+    targets: dict[int, np.ndarray]  # mmsi -> (k, 6) t, north, east, course, speed, length
+    plans: list[PlanRecord]
+    statuses: dict[str, tuple[str, str]]  # status name -> (level, message)
+    area: object | None  # NavigableArea as received
+    density: object | None  # DensityGrid the planner uses
+    stop_reason: str
+    wall_s: float
+    exit_codes: dict[str, int] = field(default_factory=dict)
+    domain_id: int = 0
+
+
+@dataclass(frozen=True)
+class TargetPass:
+    mmsi: int
+    length_m: float
+    min_distance_m: float
+    t_cpa_s: float  # scenario time of the closest approach
+    domain_ratio_min: float  # smallest (ahead/a)^2 + (starboard/b)^2, square-rooted; < 1: inside
+    own_at_cpa: tuple[float, float]  # (east, north)
+    target_at_cpa: Vessel  # the target's state at the closest approach (for the plot)
+
+    @property
+    def entered_domain(self) -> bool:
+        return self.domain_ratio_min < 1.0
+
+
+def _unique_by_time(rows: np.ndarray) -> np.ndarray:
+    rows = rows[np.argsort(rows[:, 0], kind="stable")]
+    keep = np.concatenate([[True], np.diff(rows[:, 0]) > 0])
+    return rows[keep]
+
+
+def target_states_at(track: np.ndarray, times: np.ndarray) -> np.ndarray:
+    """(k, 5) north, east, course, speed, length of a recorded target at times within its track."""
+    north = np.interp(times, track[:, 0], track[:, 1])
+    east = np.interp(times, track[:, 0], track[:, 2])
+    nearest = np.clip(np.searchsorted(track[:, 0], times), 0, len(track) - 1)
+    return np.column_stack([north, east, track[nearest, 3], track[nearest, 4], track[nearest, 5]])
+
+
+def target_pass(own: np.ndarray, track: np.ndarray, mmsi: int, start_s: float) -> TargetPass | None:
+    """Closest approach and domain margin of the own track to one target over their common time."""
+    track = _unique_by_time(track)
+    inside = (own[:, 0] >= track[0, 0]) & (own[:, 0] <= track[-1, 0])
+    if not inside.any():
+        return None
+    own = own[inside]
+    target = target_states_at(track, own[:, 0])
+    dn, de = own[:, 1] - target[:, 0], own[:, 2] - target[:, 1]
+    distance = np.hypot(dn, de)
+    sin_c, cos_c = np.sin(target[:, 2]), np.cos(target[:, 2])
+    ahead, starboard = de * sin_c + dn * cos_c, de * cos_c - dn * sin_c
+    a, b = domain_semi_axes(Vessel(0.0, 0.0, 0.0, 0.0, float(target[0, 4])))
+    ratio = np.sqrt((ahead / a) ** 2 + (starboard / b) ** 2)
+    k = int(np.argmin(distance))
+    at_cpa = Vessel(float(target[k, 1]), float(target[k, 0]), float(target[k, 2]), float(target[k, 3]),
+                    float(target[k, 4]), mmsi)  # fmt: skip
+    return TargetPass(mmsi, float(target[0, 4]), float(distance[k]), float(own[k, 0] - start_s),
+                      float(ratio.min()), (float(own[k, 2]), float(own[k, 1])), at_cpa)  # fmt: skip
+
+
+def depth_along(own: np.ndarray, chart: ChartData, setup: SimSetup) -> dict:
+    """Charted depth under every own-ship position: the shallowest DRVAL1 of the depth areas there."""
+    lon, lat = setup.frame.to_geodetic(own[:, 2], own[:, 1])
+    points = shapely.points(lon, lat)
+    point_index, area_index = shapely.STRtree(chart.depth_areas).query(points, predicate="within")
+    depth = np.full(len(points), np.nan)
+    values = chart.drval1[area_index]
+    known = np.isfinite(values)
+    np.fmin.at(depth, point_index[known], values[known])
+    on_land = np.zeros(len(points), bool)
+    if len(chart.land):
+        land_points, _ = shapely.STRtree(chart.land).query(points, predicate="intersects")
+        on_land[land_points] = True
+    draught = setup.scenario.own_ship.draught_m
+    clearance = setup.scenario.chart["clearance_m"]
+    required = draught + clearance
+    dangerous = chart.hazards[~(chart.valsou >= required)]
+    hazard_m = math.inf
+    if len(dangerous) and len(own) > 1:
+        line = shapely.LineString(np.column_stack([own[:, 2], own[:, 1]]))
+        hazard_m = float(shapely.distance(line, setup.frame.geometry_to_local(dangerous)).min())
+    charted = np.isfinite(depth)
+    shallowest = float(depth[charted].min()) if charted.any() else math.nan
+    k = int(np.nanargmin(depth)) if charted.any() else 0
+    return {
+        "min_depth_m": shallowest,
+        "min_depth_under_keel_m": shallowest - draught,
+        "required_under_keel_m": clearance,
+        "at_t_s": float(own[k, 0] - setup.start_s) if charted.any() else None,
+        "uncharted_points": int((~charted).sum()),
+        "points_on_land": int(on_land.sum()),
+        "points_shallower_than_required": int((depth[charted] < required).sum()),
+        "min_distance_to_dangerous_hazard_m": hazard_m,
+        "ok": bool(charted.all() and not on_land.any() and shallowest >= required),
+    }
+
+
+def first_risk(own: np.ndarray, targets: dict[int, np.ndarray], setup: SimSetup) -> dict | None:
+    """The first time (and target, encounter) the own ship had to give way, from the recorded states."""
+    spec = setup.scenario.own_ship
+    tracks = {m: _unique_by_time(t) for m, t in targets.items() if len(t)}
+    next_t = -math.inf
+    for t, north, east, course, speed in own:
+        if t < next_t:
+            continue
+        next_t = t + RISK_SAMPLE_PERIOD_S
+        ship = OwnShip(east, north, course, speed, spec.length_m, 0, spec.draught_m, spec.turning_radius_m)
+        vessels = []
+        for mmsi, track in tracks.items():
+            if track[0, 0] <= t <= track[-1, 0]:
+                n, e, c, v, length = target_states_at(track, np.array([t]))[0]
+                vessels.append(Vessel(e, n, c, v, length, mmsi))
+        for a in assess(ship, vessels):
+            if a.at_risk and a.encounter in GIVE_WAY:
+                return {"t_s": float(t - setup.start_s), "mmsi": a.target.mmsi, "encounter": a.encounter.name,
+                        "dcpa_m": a.dcpa_m, "tcpa_s": a.tcpa_s}  # fmt: skip
+    return None
+
+
+def summarise(record: SimRecord, setup: SimSetup, chart: ChartData) -> dict:
+    """The report.json document."""
+    own = _unique_by_time(record.own) if len(record.own) else record.own
+    goal = setup.goal_local
+    passes = [target_pass(own, track, mmsi, setup.start_s) for mmsi, track in sorted(record.targets.items())]
+    passes = [p for p in passes if p is not None]
+    risk = first_risk(own, record.targets, setup) if len(own) else None
+    evasive = [p for p in record.plans if p.status == "SUCCESS"]
+    latency = None
+    if risk is not None and evasive:
+        latency = evasive[0].t - setup.start_s - risk["t_s"]
+    reached = None
+    if len(own):
+        to_goal = np.hypot(own[:, 2] - goal[0], own[:, 1] - goal[1])
+        arrived = np.flatnonzero(to_goal <= setup.arrival_radius_m)
+        reached = float(own[arrived[0], 0] - setup.start_s) if len(arrived) else None
+    statuses = {}
+    for p in record.plans:
+        statuses[p.status] = statuses.get(p.status, 0) + 1
+    track_m = float(np.hypot(np.diff(own[:, 1]), np.diff(own[:, 2])).sum()) if len(own) > 1 else 0.0
+    return {
+        "generator": "garrt sim",
+        "scenario": str(setup.scenario.path),
+        "name": setup.scenario.name,
+        "stop_reason": record.stop_reason,
+        "reached_goal": reached is not None,
+        "goal_reached_at_s": reached,
+        "arrival_radius_m": setup.arrival_radius_m,
+        "simulated_s": float(own[-1, 0] - setup.start_s) if len(own) else 0.0,
+        "wall_s": round(record.wall_s, 2),
+        "rate": setup.rate,
+        "track_length_m": track_m,
+        "origin_deg": [setup.frame.origin_lat, setup.frame.origin_lon],
+        "targets": [
+            {
+                "mmsi": p.mmsi,
+                "length_m": p.length_m,
+                "min_distance_m": p.min_distance_m,
+                "t_cpa_s": p.t_cpa_s,
+                "domain_semi_axes_m": list(domain_semi_axes(p.target_at_cpa)),
+                "domain_ratio_min": p.domain_ratio_min,
+                "entered_domain": p.entered_domain,
+            }  # fmt: skip
+            for p in passes
+        ],
+        "entered_any_domain": any(p.entered_domain for p in passes),
+        "depth": depth_along(own, chart, setup) if len(own) else None,
+        "first_risk": risk,
+        "first_evasive_plan_s": evasive[0].t - setup.start_s if evasive else None,
+        "risk_to_plan_s": latency,
+        "plans_by_status": statuses,
+        "plans": [
+            {
+                "t_s": p.t - setup.start_s,
+                "status": p.status,
+                "encounter": p.encounter,
+                "target_mmsi": p.target_mmsi,
+                "planning_time_s": p.planning_time_s,
+                "message": p.message,
+                "waypoints_north_east_radius_m": p.waypoints.round(1).tolist(),
+            }  # fmt: skip
+            for p in record.plans
+        ],
+        "node_statuses": {
+            name: {"level": level, "message": message} for name, (level, message) in record.statuses.items()
+        },
+        "exit_codes": record.exit_codes,
+        "ros_domain_id": record.domain_id,
+        "density_positions": int(record.density.positions) if record.density is not None else 0,
+    }
+
+
+def _json_safe(value):
+    if isinstance(value, float) and not math.isfinite(value):
+        return None
+    if isinstance(value, dict):
+        return {k: _json_safe(v) for k, v in value.items()}
+    if isinstance(value, list | tuple):
+        return [_json_safe(v) for v in value]
+    return value
+
+
+def write_tracks(record: SimRecord, setup: SimSetup, out_dir: Path) -> None:
+    """track.csv (the own ship) and targets.csv (every target state), with lat/lon beside north/east."""
+    frame = setup.frame
+    with open(out_dir / "track.csv", "w", newline="") as f:
+        writer = csv.writer(f)
+        writer.writerow(["t_s", "north_m", "east_m", "lat_deg", "lon_deg", "course_rad", "speed_m_s"])
+        for t, north, east, course, speed in record.own:
+            lon, lat = frame.to_geodetic(east, north)
+            writer.writerow([f"{t - setup.start_s:.3f}", f"{north:.2f}", f"{east:.2f}", f"{float(lat):.7f}",
+                             f"{float(lon):.7f}", f"{course:.5f}", f"{speed:.3f}"])  # fmt: skip
+    with open(out_dir / "targets.csv", "w", newline="") as f:
+        writer = csv.writer(f)
+        writer.writerow(["mmsi", "t_s", "north_m", "east_m", "course_rad", "speed_m_s", "length_m"])
+        for mmsi, rows in sorted(record.targets.items()):
+            for t, north, east, course, speed, length in rows:
+                writer.writerow([mmsi, f"{t - setup.start_s:.3f}", f"{north:.2f}", f"{east:.2f}", f"{course:.5f}",
+                                 f"{speed:.3f}", f"{length:g}"])  # fmt: skip
+
+
+def write_report(record: SimRecord, setup: SimSetup, chart: ChartData, out_dir: Path) -> dict:
+    """report.json, report.png, track.csv and targets.csv in out_dir; returns the report document."""
+    from garrt_planner.sim_plot import plot_simulation
+
+    summary = summarise(record, setup, chart)
+    (out_dir / "report.json").write_text(json.dumps(_json_safe(summary), indent=1) + "\n")
+    write_tracks(record, setup, out_dir)
+    plot_simulation(out_dir / "report.png", record, setup, chart, summary)
+    return summary
