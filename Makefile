@@ -9,7 +9,7 @@ SOURCES := $(shell find src cmake -type f -not -name '*.pyc' -not -path '*/__pyc
            $(wildcard config/*.yaml)
 PYTEST_ARGS ?=
 
-.PHONY: setup test demo bench lint format clean constraints
+.PHONY: setup test demo bench results lint format clean constraints
 
 setup: $(BUILD_STAMP)
 
@@ -35,6 +35,10 @@ demo: setup
 
 bench: setup
 	@source scripts/env.sh && python bench/run_all.py
+
+# docs/results.md and docs/figures/ from bench/results/*.json: run after `make bench`
+results: setup
+	@source scripts/env.sh && python scripts/make_results.py
 
 constraints: $(VENV_STAMP)
 	.venv/bin/python scripts/freeze_constraints.py > requirements/constraints.txt

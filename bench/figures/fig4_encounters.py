@@ -1,0 +1,95 @@
+"""Fig. 4: the overtaking and head-on encounters on US4MD81M, density-weighted path vs the w1 = 0 path.
+
+Each scenario of config/ is planned as `garrt plan` plans it, with the density of the traffic that
+`garrt traffic` generated on the chart (vessels at least as deep as the own ship), once with the
+scenario's weights and once with w1 = 0; both plans are checked by garrt_planner.verify.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+from pathlib import Path
+
+import numpy as np
+from figure_inputs import FIGURES_DIR, SCENARIOS, checked_png, chesapeake_traffic, progress
+
+from garrt_planner.plan_cli import plan_json
+from garrt_planner.plan_plot import plot_plan
+from garrt_planner.planner import PlannerParameters, plan
+from garrt_planner.scenario import (
+    DENSITY_DEFAULTS,
+    build_problem,
+    load_area,
+    load_density,
+    load_scenario,
+    planner_parameters,
+)
+from garrt_planner.verify import verify_plan
+
+F_SAMPLE_SPACING_M = 10.0  # the density is read along each path at this spacing
+# The scenarios' 1 s budget mostly returns the first solution on this chart; 10 s lets RRT* converge
+TIME_BUDGET_S = 10.0
+MAX_ITERATIONS = 1_000_000
+
+
+def mean_density_along(points: np.ndarray, density) -> float:
+    """Mean of F along a polyline (arc-length weighted)."""
+    legs = np.diff(points, axis=0)
+    lengths = np.hypot(legs[:, 0], legs[:, 1])
+    along = np.concatenate([[0.0], np.cumsum(lengths)])
+    s = np.linspace(0.0, along[-1], max(2, int(along[-1] / F_SAMPLE_SPACING_M)))
+    east, north = np.interp(s, along, points[:, 0]), np.interp(s, along, points[:, 1])
+    return float(np.mean(density.values_at(east, north)))
+
+
+def _summary(result, scenario, density) -> dict:
+    followable = result.points is not None
+    return {
+        "status": result.status.name,
+        "encounter": result.encounter.name,
+        "length_m": result.length_m,
+        "cost": result.cost,
+        "iterations": result.iterations,
+        "planning_time_s": result.planning_time_s,
+        "first_solution_s": result.first_solution_s,
+        "first_solution_cost": result.trace[0][1] if result.trace else None,
+        "waypoints": len(result.waypoints),
+        "mean_F_along_path": mean_density_along(result.points, density) if followable else None,
+        "violations": [str(v) for v in verify_plan(scenario, plan_json(result))],
+    }
+
+
+def encounter(name: str, scenario_path: Path, traffic: Path, out_dir: Path) -> dict:
+    progress(f"Fig. 4: planning {name}")
+    scenario = load_scenario(scenario_path)
+    scenario = dataclasses.replace(scenario, density={**DENSITY_DEFAULTS, "ais": [traffic]})
+    area = load_area(scenario)
+    density = load_density(scenario, area)
+    problem = build_problem(scenario, area, density)
+    params = planner_parameters(scenario, time_budget_s=TIME_BUDGET_S, max_iterations=MAX_ITERATIONS)
+    weighted = plan(problem, params)
+    shortest = plan(problem, PlannerParameters(w1=0.0, w2=params.w2, search=params.search))
+    title = (f"{scenario.name}: w1 = {params.w1:g} (solid) vs w1 = 0 (dashed)\n"
+             f"F: generated traffic, D >= {scenario.own_ship.draught_m:g} m; {TIME_BUDGET_S:g} s per plan")  # fmt: skip
+    path = checked_png(plot_plan(out_dir / f"fig4_{name}.png", problem, weighted, shortest, title))
+    return {
+        "figure": path.name,
+        "scenario": scenario_path.name,
+        "w1": params.w1,
+        "w2": params.w2,
+        "time_budget_s": params.search.time_budget_s,
+        "density_positions": density.positions,
+        "weighted": _summary(weighted, scenario, density),
+        "shortest_w1_0": _summary(shortest, scenario, density),
+    }
+
+
+def make(out_dir: Path = FIGURES_DIR) -> dict:
+    out_dir.mkdir(parents=True, exist_ok=True)
+    traffic, _ = chesapeake_traffic()
+    return {name: encounter(name, path, traffic, out_dir) for name, path in SCENARIOS.items()}
+
+
+if __name__ == "__main__":
+    print(json.dumps(make(), indent=1))

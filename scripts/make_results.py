@@ -1,0 +1,124 @@
+"""Generate docs/results.md: run the figure scripts of bench/figures/ and read bench/results/*.json.
+
+Every number in the document comes from this run (the figure scripts) or from the benchmark JSON
+files it reads; nothing is typed in by hand except the paper's own numbers, named as such. The
+figure numbers are written to bench/results/figures.json. Run after `make bench` (`make results`).
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import platform
+import sys
+import time
+import traceback
+from datetime import UTC, datetime
+from pathlib import Path
+
+REPO = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(REPO / "bench" / "figures"))
+
+import fig2_chart  # noqa: E402
+import fig3_densities  # noqa: E402
+import fig4_encounters  # noqa: E402
+import fig5_sampling  # noqa: E402
+import fig6_planner  # noqa: E402
+import fig7_density  # noqa: E402
+import figure_inputs  # noqa: E402  (puts the core packages on sys.path)
+import matplotlib  # noqa: E402
+import numpy as np  # noqa: E402
+import scipy  # noqa: E402
+import shapely  # noqa: E402
+from results_markdown import write_results  # noqa: E402
+
+FIGURE_SCRIPTS = {
+    "fig2_chart": fig2_chart,
+    "fig3_densities": fig3_densities,
+    "fig4_encounters": fig4_encounters,
+    "fig5_sampling": fig5_sampling,
+    "fig6_planner": fig6_planner,
+    "fig7_density": fig7_density,
+}
+BENCH_RESULTS = ("chart", "density", "sampling", "planner")
+
+
+def cpu_model() -> str:
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("model name"):
+                return line.split(":", 1)[1].strip()
+    except OSError:
+        pass
+    return platform.processor() or "unknown"
+
+
+def machine() -> dict:
+    return {
+        "nproc": len(os.sched_getaffinity(0)),
+        "cpu_count": os.cpu_count(),
+        "cpu_model": cpu_model(),
+        "memory_gb": round(os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES") / 2**30, 1),
+        "python": platform.python_version(),
+        "numpy": np.__version__,
+        "scipy": scipy.__version__,
+        "shapely": shapely.__version__,
+        "matplotlib": matplotlib.__version__,
+        "load_average_1min": os.getloadavg()[0],
+    }
+
+
+def bench_files() -> dict[str, dict]:
+    """Modification time (UTC) of each benchmark result, or None when it is missing."""
+    out = {}
+    for name in BENCH_RESULTS:
+        path = figure_inputs.RESULTS_DIR / f"{name}.json"
+        out[name] = (
+            datetime.fromtimestamp(path.stat().st_mtime, UTC).strftime("%Y-%m-%d %H:%M UTC")
+            if path.is_file()
+            else None
+        )
+    return out
+
+
+def run_figures() -> tuple[dict, dict, list[str]]:
+    results, seconds, failed = {}, {}, []
+    for name, module in FIGURE_SCRIPTS.items():
+        start = time.perf_counter()
+        try:
+            results[name] = module.make(figure_inputs.FIGURES_DIR)
+        except Exception as error:  # a failed figure is reported in the document, the others still run
+            traceback.print_exc()
+            results[name] = {"error": f"{type(error).__name__}: {error}"}
+            failed.append(name)
+        seconds[name] = time.perf_counter() - start
+        figure_inputs.progress(f"{name}: {seconds[name]:.1f} s")
+    return results, seconds, failed
+
+
+def main() -> int:
+    start = time.perf_counter()
+    generated = datetime.now(UTC).strftime("%Y-%m-%d %H:%M UTC")
+    info = machine()
+    figures, seconds, failed = run_figures()
+    report = {
+        "generated_utc": generated,
+        "machine": info,
+        "bench_results": bench_files(),
+        "figures": figures,
+        "seconds": {**seconds, "total": time.perf_counter() - start},
+    }
+    out = figure_inputs.RESULTS_DIR / "figures.json"
+    out.write_text(json.dumps(report, indent=1, default=float) + "\n")
+    document = REPO / "docs" / "results.md"
+    write_results(document, report, {name: figure_inputs.load_result(name) for name in BENCH_RESULTS})
+    print(
+        f"wrote {out.relative_to(REPO)} and {document.relative_to(REPO)} in {report['seconds']['total']:.0f} s"
+    )
+    if failed:
+        print(f"failed figures: {', '.join(failed)}", file=sys.stderr)
+    return 1 if failed else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
