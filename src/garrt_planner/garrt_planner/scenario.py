@@ -11,7 +11,7 @@ import difflib
 import math
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import yaml
@@ -23,6 +23,9 @@ from garrt_enc.navigable_area import NavigableArea
 from garrt_planner.kinematics import OwnShip, Vessel
 from garrt_planner.planner import PlannerParameters, PlanningProblem
 from garrt_planner.rrt_star import SearchParameters
+
+if TYPE_CHECKING:
+    from garrt_planner.density_grid import DensityGrid
 
 SYNTHETIC_CHARTS = ("strait",)
 
@@ -286,7 +289,7 @@ def load_area(scenario: Scenario, simplify: bool = True, origin: LocalFrame | No
     return area
 
 
-def load_density(scenario: Scenario, area: NavigableArea):
+def load_density(scenario: Scenario, area: NavigableArea) -> DensityGrid | None:
     """The density grid in the chart's frame over the navigable area, or None without a density section."""
     if scenario.density is None:
         return None
@@ -332,7 +335,9 @@ def density_origin(scenario: Scenario) -> LocalFrame | None:
     return LocalFrame(grid.origin_lat, grid.origin_lon)
 
 
-def build_problem(scenario: Scenario, area: NavigableArea, density=None) -> PlanningProblem:
+def build_problem(
+    scenario: Scenario, area: NavigableArea, density: DensityGrid | None = None
+) -> PlanningProblem:
     frame = area.frame
     own = scenario.own_ship
     east, north, course, speed = own.in_frame(frame)

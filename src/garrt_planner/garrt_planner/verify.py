@@ -14,7 +14,9 @@ from dataclasses import dataclass
 
 import numpy as np
 import shapely
+from shapely.geometry.base import BaseGeometry
 
+from garrt_enc.navigable_area import NavigableArea
 from garrt_planner.colregs import Encounter, assess
 from garrt_planner.kinematics import OwnShip, Vessel
 from garrt_planner.scenario import Scenario, build_problem, load_area
@@ -113,7 +115,7 @@ def check_turns(points: np.ndarray, own: OwnShip) -> list[Violation]:
     return out
 
 
-def check_water(points: np.ndarray, water) -> list[Violation]:
+def check_water(points: np.ndarray, water: BaseGeometry) -> list[Violation]:
     shapely.prepare(water)
     lines = shapely.linestrings(np.stack([points[:-1], points[1:]], axis=1))
     return [
@@ -126,7 +128,7 @@ def verify_points(
     points: np.ndarray,
     own: OwnShip,
     goal: tuple[float, float],
-    water,
+    water: BaseGeometry,
     targets: list[Vessel],
     status: str = "SUCCESS",
 ) -> list[Violation]:
@@ -148,7 +150,7 @@ def verify_points(
     return out
 
 
-def verify_plan(scenario: Scenario, plan: dict, area=None) -> list[Violation]:
+def verify_plan(scenario: Scenario, plan: dict, area: NavigableArea | None = None) -> list[Violation]:
     """Every violation of a PLAN.json document (as a dict) in its scenario; [] when the plan is clean.
 
     `area`: the unsimplified navigable area when already built (otherwise rebuilt from the chart).
