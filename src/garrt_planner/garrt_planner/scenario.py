@@ -131,7 +131,8 @@ def _check_keys(mapping: Any, allowed, required, where: str, file: Path) -> None
         raise InputError(f"{file}: '{where}' must be a mapping, got {type(mapping).__name__}")
     for key in mapping:
         if key not in allowed:
-            raise InputError(f"{file}: unknown key '{where}.{key}'{_closest(str(key), allowed)}")
+            name = str(key) if str(key).isprintable() else repr(key)  # the message stays on one line
+            raise InputError(f"{file}: unknown key '{where}.{name}'{_closest(str(key), allowed)}")
     for key in required:
         if key not in mapping:
             raise InputError(f"{file}: missing key '{where}.{key}'")
