@@ -172,13 +172,18 @@ class OwnShipNode(Node):
         self._publish_state()
 
     def _advance_to(self, t: float) -> None:
-        if t <= self._time_s:
-            return
-        self._sim.advance(t - self._time_s)
-        self._time_s = t
-        if t >= self._next_state_s:
+        """Move to time t, publishing every state due on the way at its own time (several per tick
+        when the clock runs fast)."""
+        while self._next_state_s <= t:
+            self._step_to(self._next_state_s)
             self._publish_state()
+        self._step_to(t)
         self._report()
+
+    def _step_to(self, t: float) -> None:
+        if t > self._time_s:
+            self._sim.advance(t - self._time_s)
+            self._time_s = t
 
     def _publish_state(self) -> None:
         v = self._values

@@ -10,6 +10,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
+from matplotlib.colors import Normalize  # noqa: E402
 from matplotlib.patches import PathPatch  # noqa: E402
 
 from garrt_enc.chart_plot import draw_depth_areas, draw_land, format_axes_km, polygon_path  # noqa: E402
@@ -19,6 +20,8 @@ from garrt_planner.sim_setup import SimSetup  # noqa: E402
 from garrt_planner.target_domain import domain_polygon  # noqa: E402
 
 MARGIN_M = 1000.0  # around the tracks and the goal
+DENSITY_LEVELS = (0.1, 0.3, 0.5, 0.7, 0.9)  # contours of F drawn
+DEPTH_COLOUR_STRETCH = 2.5
 
 
 def _view(record: SimRecord, setup: SimSetup) -> tuple[float, float, float, float]:
@@ -36,7 +39,10 @@ def plot_simulation(path: Path, record: SimRecord, setup: SimSetup, chart: Chart
     width_in = 11.0
     fig, ax = plt.subplots(figsize=(width_in, min(max(width_in * (y1 - y0) / (x1 - x0), 3.5), 12.0) + 2.5))
     frame = setup.frame
-    draw_depth_areas(ax, chart, frame)
+    # Pale depth colours (DRVAL1 up to DEPTH_COLOUR_STRETCH x the deepest on the scale's first part),
+    # so that the tracks and density contours stand out.
+    deepest = float(np.nanmax(chart.drval1)) if np.isfinite(chart.drval1).any() else 1.0
+    draw_depth_areas(ax, chart, frame, norm=Normalize(0.0, DEPTH_COLOUR_STRETCH * max(deepest, 1.0)))
     draw_land(ax, chart, frame)
     if record.area is not None:
         required = record.area.draught_m + record.area.clearance_m
@@ -45,10 +51,8 @@ def plot_simulation(path: Path, record: SimRecord, setup: SimSetup, chart: Chart
     if record.density is not None:
         east, north = np.meshgrid(np.linspace(x0, x1, 300), np.linspace(y0, y1, 300))
         f = record.density.values_at(east.ravel(), north.ravel()).reshape(east.shape)
-        mesh = ax.pcolormesh(
-            east, north, np.ma.masked_less(f, 1e-3), cmap="magma_r", alpha=0.45, shading="auto"
-        )
-        fig.colorbar(mesh, ax=ax, shrink=0.8, pad=0.01, label="normalised AIS density F [-]")
+        lines = ax.contour(east, north, f, levels=DENSITY_LEVELS, cmap="magma_r", linewidths=0.8)
+        fig.colorbar(lines, ax=ax, shrink=0.8, pad=0.01, label="normalised AIS density F [-]")
     plans = [p for p in record.plans if len(p.waypoints)]
     for i, plan in enumerate(plans):
         shade = 0.25 + 0.75 * (i + 1) / len(plans)

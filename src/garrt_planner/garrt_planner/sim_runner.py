@@ -50,6 +50,7 @@ CHART_TIMEOUT_S = 180.0  # wall time for the navigable area of a large chart
 DENSITY_TIMEOUT_S = 300.0
 DISCOVERY_TIMEOUT_S = 30.0  # discovery between processes sometimes takes 2-3 s; allow for load
 STOP_TIMEOUT_S = 10.0
+SPIN_BURST = 100  # callbacks taken after each wait for work
 PROGRESS_PERIOD_S = 5.0  # wall seconds between progress lines
 WALL_MARGIN = 2.0  # the run is abandoned after WALL_MARGIN x duration / rate + start-up of wall time
 DOMAIN_RANGE = (201, 232)  # ROS_DOMAIN_ID picked when none is set (tests use 1-200)
@@ -154,7 +155,7 @@ class Recorder:
         self.area = None
         self.density = None
         node = self.node
-        node.create_subscription(VesselState, "own_ship/state", self._on_own, 100)
+        node.create_subscription(VesselState, "own_ship/state", self._on_own, 1000)
         node.create_subscription(VesselStateArray, "targets", self._on_targets, 100)
         node.create_subscription(WaypointSequence, "waypoints", self._on_plan, LATCHED)
         node.create_subscription(NavigableArea, "navigable_area", self._on_area, LATCHED)
@@ -205,6 +206,13 @@ class Recorder:
                 return message
         return None
 
+    def spin(self, timeout_s: float = 0.05) -> None:
+        """Wait up to timeout_s for work, then take every message waiting (the own ship alone sends
+        5 x rate states a second)."""
+        self.executor.spin_once(timeout_sec=timeout_s)
+        for _ in range(SPIN_BURST):
+            self.executor.spin_once(timeout_sec=0.0)
+
     def spin_until(
         self, done: Callable[[], bool], timeout_s: float, what: str, processes: list[NodeProcess]
     ) -> None:
@@ -213,7 +221,7 @@ class Recorder:
             _check_alive(processes)
             if time.monotonic() > deadline:
                 raise RuntimeError(f"timed out after {timeout_s:.0f} s waiting for {what}")
-            self.executor.spin_once(timeout_sec=0.05)
+            self.spin()
 
     def destroy(self) -> None:
         self.executor.shutdown(timeout_sec=1.0)
@@ -316,7 +324,7 @@ def _sail(setup: SimSetup, recorder: Recorder, processes: list[NodeProcess]) -> 
     wall_limit = time.monotonic() + WALL_MARGIN * setup.duration_s / setup.rate + DISCOVERY_TIMEOUT_S
     next_progress = time.monotonic() + PROGRESS_PERIOD_S
     while True:
-        recorder.executor.spin_once(timeout_sec=0.05)
+        recorder.spin()
         _check_alive(processes)
         t, north, east = recorder.own[-1][:3]
         elapsed = t - setup.start_s

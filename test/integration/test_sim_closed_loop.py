@@ -1,0 +1,79 @@
+"""`garrt sim` in closed loop: the node suite as processes, the own ship sailing the planner's plans."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+
+import pytest
+
+from ros_harness import REPO
+
+pytestmark = pytest.mark.integration
+
+EXPECTED_NODES = {"enc_map_node", "density_node", "planner_node", "traffic_node", "own_ship_node"}
+
+
+def _sim(scenario: str, out, rate: float, timeout_s: float) -> subprocess.CompletedProcess:
+    return subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "garrt_planner.cli",
+            "sim",
+            scenario,
+            "--report",
+            str(out),
+            "--rate",
+            str(rate),
+        ],
+        capture_output=True,
+        text=True,
+        timeout=timeout_s,
+        cwd=REPO,
+    )
+
+
+def test_demo_reaches_the_goal_clear_of_shoals_and_the_target_domain(tmp_path):
+    out = tmp_path / "demo"
+    run = _sim("config/demo.yaml", out, rate=20.0, timeout_s=150)
+    assert run.returncode == 0, run.stderr[-3000:]
+    assert "report:" in run.stdout and "goal reached" in run.stderr
+    report = json.loads((out / "report.json").read_text())
+
+    assert report["reached_goal"] and report["stop_reason"] == "goal reached"
+    # Never inside the target's 8 L x 3.2 L domain, on its true track.
+    (target,) = report["targets"]
+    assert target["mmsi"] == 219000001 and target["domain_semi_axes_m"] == [400.0, 160.0]
+    assert not target["entered_domain"] and target["domain_ratio_min"] > 1.0
+    assert not report["entered_any_domain"]
+    # Never in water shallower than draught + clearance by the raw chart, never on land or off the chart.
+    depth = report["depth"]
+    assert depth["ok"] and depth["min_depth_under_keel_m"] >= depth["required_under_keel_m"] == 0.5
+    assert (
+        depth["points_on_land"] == depth["uncharted_points"] == depth["points_shallower_than_required"] == 0
+    )
+    # The planner saw the head-on risk and gave way with an evasive plan, using the generated density.
+    assert report["first_risk"]["encounter"] == "HEAD_ON"
+    assert report["plans_by_status"].get("SUCCESS", 0) >= 1
+    assert 0.0 <= report["risk_to_plan_s"] < 120.0
+    assert report["density_positions"] > 0
+    # Every node ran and stopped cleanly, none in error.
+    assert set(report["exit_codes"]) == EXPECTED_NODES and set(report["exit_codes"].values()) == {0}
+    assert all(s["level"] != "ERROR" for s in report["node_statuses"].values()), report["node_statuses"]
+    assert len(report["node_statuses"]) == len(EXPECTED_NODES)
+    for name in ("report.png", "track.csv", "targets.csv", "historical_ais.nmea"):
+        assert (out / name).stat().st_size > 0
+    assert len((out / "track.csv").read_text().splitlines()) > 1000  # 5 states per simulated second
+
+
+def test_a_report_directory_with_other_files_is_refused(tmp_path):
+    out = tmp_path / "mine"
+    out.mkdir()
+    (out / "notes.txt").write_text("keep me")
+    run = _sim("config/demo.yaml", out, rate=20.0, timeout_s=60)
+    assert run.returncode == 2 and "not empty" in run.stderr
+    assert (out / "notes.txt").read_text() == "keep me" and sorted(p.name for p in out.iterdir()) == [
+        "notes.txt"
+    ]
