@@ -104,3 +104,30 @@ def test_bad_grids_and_files_are_clear_errors(tmp_path):
     np.savez(other, density=np.ones((3, 3)))
     with pytest.raises(InputError, match="missing"):
         DensityGrid.load_npz(other)
+
+
+def test_batch_and_single_edge_costs_agree_on_mixed_lengths_and_the_grid_border():
+    """One batch of short, long, zero-length, border-crossing and outside segments."""
+    north = np.arange(0.0, 1000.0, 10.0)
+    east = np.arange(0.0, 800.0, 10.0)
+    rng = np.random.default_rng(7)
+    values = np.exp(-0.5 * ((east[None, :] - 400.0) / 40.0) ** 2) * (
+        0.75 + 0.25 * np.sin(north[:, None] / 150.0)
+    )
+    grid = DensityGrid(0.0, 0.0, 0.0, 0.0, 10.0, values, 40.0, 40.0, 0.0, 1)
+    starts = rng.uniform(-200.0, 1100.0, (300, 2))
+    ends = starts + rng.normal(0.0, 150.0, (300, 2)) * rng.choice([0.0, 0.1, 1.0, 5.0], (300, 1))
+    batch = grid.edge_costs(starts, ends)
+    single = [grid.edge_cost(*s, *e) for s, e in zip(starts, ends, strict=True)]
+    np.testing.assert_allclose(batch, single, rtol=1e-10, atol=1e-8)
+    lengths = np.hypot(*(ends - starts).T)
+    assert np.all(batch <= lengths + 1e-9) and np.all(batch >= -1e-9)
+    outside = grid.edge_costs(np.array([[-500.0, -500.0]]), np.array([[-100.0, -300.0]]))
+    assert outside[0] == pytest.approx(math.hypot(400.0, 200.0))  # F = 0 outside: full discomfort
+    # additive: a segment costs what its two halves cost, to the trapezoid's accuracy where F is
+    # continuous (inside the grid; F drops to 0 at its border)
+    inside = np.all((starts >= 0) & (ends >= 0) & (starts <= [790, 990]) & (ends <= [790, 990]), axis=1)
+    assert inside.sum() > 100
+    mid = 0.5 * (starts + ends)
+    halves = grid.edge_costs(starts, mid) + grid.edge_costs(mid, ends)
+    np.testing.assert_allclose(halves[inside], batch[inside], rtol=1e-3, atol=0.05)

@@ -136,7 +136,13 @@ class DensityGrid:
         return total
 
     def edge_costs(self, starts: np.ndarray, ends: np.ndarray) -> np.ndarray:
-        """edge_cost for many segments: (k, 2) [east, north] starts and ends -> (k,) costs [m]."""
+        """edge_cost for many segments: (k, 2) [east, north] starts and ends -> (k,) costs [m].
+
+        The same samples and bilinear formula as edge_cost, laid out as a (k, n) array with n the
+        most samples any segment needs; a segment's columns past its end repeat its end point, which
+        the trapezoid sum then subtracts. The planner calls this once per iteration on a few short
+        edges, so the cost is the number of numpy calls, not the number of samples.
+        """
         starts, ends = np.atleast_2d(np.asarray(starts, float)), np.atleast_2d(np.asarray(ends, float))
         if starts.shape != ends.shape or starts.shape[1] != 2:
             raise ValueError(
@@ -144,19 +150,37 @@ class DensityGrid:
             )
         if len(starts) == 0:
             return np.zeros(0)
+        res = self.resolution_m
         delta = ends - starts
         length = np.hypot(delta[:, 0], delta[:, 1])
-        steps = np.maximum(1, np.ceil(2.0 * length / self.resolution_m)).astype(np.int64)
-        samples = steps + 1
-        offsets = np.concatenate([[0], np.cumsum(samples)[:-1]])
-        segment = np.repeat(np.arange(len(starts)), samples)
-        k = np.arange(samples.sum()) - offsets[segment]
-        s = k / steps[segment]
-        points = starts[segment] + s[:, None] * delta[segment]
-        f = self.values_at(points[:, 0], points[:, 1])
-        weight = np.where((k == 0) | (k == steps[segment]), 0.5, 1.0)
-        integral = np.add.reduceat(f * weight, offsets) * (length / steps)
-        return length - integral
+        steps = np.ceil(length * (2.0 / res))
+        np.maximum(steps, 1.0, out=steps)
+        n = int(steps.max()) + 1
+        s = np.arange(n) / steps[:, None]
+        np.minimum(s, 1.0, out=s)
+        # (2, k, n) fractional (row, col) of every sample
+        origin = np.array([[self.north0], [self.east0]])
+        p = ((starts[:, ::-1].T - origin) / res)[:, :, None] + (delta[:, ::-1].T / res)[:, :, None] * s
+        f = self._bilinear(p)
+        trapezoid = f.sum(axis=1) - 0.5 * f[:, 0] - (n - 0.5 - steps) * f[:, -1]
+        return length - trapezoid * (length / steps)
+
+    def _bilinear(self, p: np.ndarray) -> np.ndarray:
+        """F at fractional (row, col) p[0], p[1] (any equal shapes), 0 outside, in one gather."""
+        flat = self.values.reshape(-1)
+        rows, cols = self.values.shape
+        last = np.array([rows - 1.0, cols - 1.0]).reshape((2,) + (1,) * (p.ndim - 1))
+        clipped = np.maximum(p, 0.0)
+        np.minimum(clipped, last, out=clipped)
+        same = clipped == p  # inside the outermost cell centres
+        cell = clipped.astype(np.intp)
+        np.minimum(cell, (last - 1.0).astype(np.intp), out=cell)  # the far edge belongs to the last cell
+        clipped -= cell
+        fr, fc = clipped
+        corners = np.array([0, 1, cols, cols + 1]).reshape((4,) + (1,) * (p.ndim - 1))
+        f00, f01, f10, f11 = flat[cell[0] * cols + cell[1] + corners]
+        top = f00 + (f01 - f00) * fc
+        return (top + (f10 + (f11 - f10) * fc - top) * fr) * (same[0] & same[1])
 
     # ---- npz -----------------------------------------------------------------------------------
     def save_npz(self, path: str | Path) -> None:
