@@ -12,6 +12,7 @@ from collections.abc import Callable
 import numpy as np
 
 GOAL_SEARCH_STEP_M = 50.0
+MAX_GOAL_CANDIDATES = 10_000  # on an absurdly long route the step grows instead: the search always ends
 
 
 def _arc_lengths(route: np.ndarray) -> np.ndarray:
@@ -53,11 +54,14 @@ def goal_on_route(
     if len(route) < 2:
         return None
     total = _arc_lengths(route)[-1]
+    if not np.isfinite(total):
+        return None
     s = min(project_onto_route(route, np.asarray(own_position, float)) + ahead_m, total)
+    step = max(GOAL_SEARCH_STEP_M, (total - s) / MAX_GOAL_CANDIDATES)
     while s <= total:
         point = point_at(route, s)
         if contains(point[0], point[1]):
             return point
-        s += GOAL_SEARCH_STEP_M
+        s += step
     end = route[-1]
     return end if contains(end[0], end[1]) else None
