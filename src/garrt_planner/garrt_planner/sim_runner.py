@@ -27,6 +27,7 @@ from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+from rclpy.signals import SignalHandlerOptions
 
 from garrt_enc.area_message import from_message as area_from_message
 from garrt_msgs.msg import DensityGrid as DensityGridMsg
@@ -228,6 +229,10 @@ class Recorder:
         self.node.destroy_node()
 
 
+def _raise_keyboard_interrupt(signum, frame) -> None:
+    raise KeyboardInterrupt
+
+
 def _seconds(stamp) -> float:
     return stamp.sec + 1e-9 * stamp.nanosec
 
@@ -245,7 +250,9 @@ def run_simulation(setup: SimSetup, run_dir: Path) -> SimRecord:
     """Start the suite, run the encounter, stop everything; what was recorded."""
     ros_environment(run_dir)
     context = rclpy.Context()
-    rclpy.init(context=context)
+    # Ctrl-C and SIGTERM end the run as KeyboardInterrupt: the nodes are still stopped, the report written.
+    rclpy.init(context=context, signal_handler_options=SignalHandlerOptions.NO)
+    previous_sigterm = signal.signal(signal.SIGTERM, _raise_keyboard_interrupt)
     recorder = Recorder(context, setup.scenario.own_ship.draught_m)
     processes: list[NodeProcess] = []
     wall_start = time.monotonic()
@@ -255,11 +262,15 @@ def run_simulation(setup: SimSetup, run_dir: Path) -> SimRecord:
     except RuntimeError as error:
         reason = f"failed: {error}"
         progress(reason)
+    except KeyboardInterrupt:
+        reason = "interrupted"
+        progress(reason)
     finally:
         progress("stopping the nodes")
         exit_codes, killed = stop_all(processes)
         recorder.destroy()
         rclpy.shutdown(context=context)
+        signal.signal(signal.SIGTERM, previous_sigterm)
         fastdds = shutil.which("fastdds")
         if killed and fastdds:  # killed processes leave fastrtps_* segments in /dev/shm
             subprocess.run([fastdds, "shm", "clean"], capture_output=True, timeout=30, check=False)
