@@ -22,22 +22,31 @@ from garrt_planner.target_domain import domain_polygon  # noqa: E402
 MARGIN_M = 1000.0  # around the tracks and the goal
 DENSITY_LEVELS = (0.1, 0.3, 0.5, 0.7, 0.9)  # contours of F drawn
 DEPTH_COLOUR_STRETCH = 2.5
+FIGURE_SIDE_IN = 10.0
+MAX_ASPECT = 2.0  # the longer side of the view at most this many times the shorter
 
 
 def _view(record: SimRecord, setup: SimSetup) -> tuple[float, float, float, float]:
+    """Axes limits around the tracks, plans and goal, widened to an aspect of at most MAX_ASPECT."""
     points = [setup.goal_local[None, :]]
     if len(record.own):
         points.append(record.own[:, [2, 1]])
     points += [track[:, [2, 1]] for track in record.targets.values() if len(track)]
+    points += [plan.waypoints[:, [1, 0]] for plan in record.plans if len(plan.waypoints)]
     xy = np.vstack(points)
     lo, hi = xy.min(axis=0) - MARGIN_M, xy.max(axis=0) + MARGIN_M
-    return lo[0], hi[0], lo[1], hi[1]
+    centre, half = 0.5 * (lo + hi), 0.5 * (hi - lo)
+    half = np.maximum(half, half[::-1] / MAX_ASPECT)
+    return centre[0] - half[0], centre[0] + half[0], centre[1] - half[1], centre[1] + half[1]
 
 
 def plot_simulation(path: Path, record: SimRecord, setup: SimSetup, chart: ChartData, summary: dict) -> Path:
     x0, x1, y0, y1 = _view(record, setup)
-    width_in = 11.0
-    fig, ax = plt.subplots(figsize=(width_in, min(max(width_in * (y1 - y0) / (x1 - x0), 3.5), 12.0) + 2.5))
+    aspect = (y1 - y0) / (x1 - x0)
+    # The longer side of the chart FIGURE_SIDE_IN inches; room below for the legend, right for the colour bar.
+    fig, ax = plt.subplots(
+        figsize=(FIGURE_SIDE_IN * min(1.0, 1.0 / aspect) + 2.0, FIGURE_SIDE_IN * min(1.0, aspect) + 2.5)
+    )
     frame = setup.frame
     # Pale depth colours (DRVAL1 up to DEPTH_COLOUR_STRETCH x the deepest on the scale's first part),
     # so that the tracks and density contours stand out.
