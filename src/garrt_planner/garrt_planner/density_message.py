@@ -8,6 +8,8 @@ from nav_msgs.msg import OccupancyGrid
 from garrt_msgs.msg import DensityGrid as DensityGridMsg
 from garrt_planner.density_grid import DensityGrid
 
+MIN_RESOLUTION_M, MAX_RESOLUTION_M = 1.0, 5000.0  # the range of density_node's resolution_m parameter
+
 
 def to_message(grid: DensityGrid, stamp=None) -> DensityGridMsg:
     msg = DensityGridMsg()
@@ -31,6 +33,14 @@ def from_message(msg: DensityGridMsg) -> DensityGrid:
         raise ValueError(f"DensityGrid holds {values.size} values for {msg.rows} x {msg.cols} cells")
     if not np.isfinite(values).all():
         raise ValueError("DensityGrid values hold NaN or infinity")
+    placement = (msg.north0, msg.east0, msg.bandwidth_north, msg.bandwidth_east, msg.min_draught)
+    if not np.isfinite(placement).all():
+        raise ValueError("DensityGrid north0, east0, bandwidths or min_draught is NaN or infinite")
+    # Edge costs sample every half cell: a finer grid than density_node ever makes would stall planning.
+    if not MIN_RESOLUTION_M <= msg.resolution <= MAX_RESOLUTION_M:
+        raise ValueError(
+            f"DensityGrid resolution {msg.resolution} m outside [{MIN_RESOLUTION_M}, {MAX_RESOLUTION_M}]"
+        )
     return DensityGrid(
         origin_lat=msg.origin_latitude,
         origin_lon=msg.origin_longitude,
