@@ -109,3 +109,30 @@ def test_garrt_bag_record_records_a_live_topic(launch, probe, drift_bag, tmp_pat
     # The recorder stamps with its own clock at reception, in order.
     stamps = [t for _, _, t, _ in iter_messages(out)]
     assert stamps == sorted(stamps)
+
+
+def test_player_plays_only_the_chosen_topics_in_a_namespace(launch, probe, tmp_path):
+    from std_msgs.msg import String
+
+    from garrt_ais_sim.bag_io import BagWriter
+
+    bag = tmp_path / "two_topics"
+    with BagWriter(bag) as writer:
+        writer.add_topic("/chatter", "std_msgs/msg/String")
+        writer.add_topic("/noise", "std_msgs/msg/String")
+        string = writer.store.types["std_msgs/msg/String"]
+        for i in range(20):  # 10 Hz for 2 s
+            writer.write_message("/chatter", 1_000_000_000 + i * 100_000_000, string(data=f"chatter {i}"))
+            writer.write_message("/noise", 1_000_000_000 + i * 100_000_000, string(data=f"noise {i}"))
+    chatter = probe.collect(String, "/replay/chatter", EVERYTHING)
+    noise = probe.collect(String, "/replay/noise", EVERYTHING)
+    node = launch(
+        "garrt_ais_sim",
+        "bag_player_node",
+        parameters={"bag_path": str(bag), "topics": ["/chatter"], "wait_for_subscribers_s": 20.0},
+        remappings={"__ns": "/replay"},
+    )
+    probe.spin_until(lambda: len(chatter) >= 20, 30, "the chosen topic played in the namespace")
+    probe.spin_until(lambda: "done: played 20 messages" in node.output(), 10, "the end of the bag")
+    assert [m.data for m in chatter] == [f"chatter {i}" for i in range(20)]
+    assert noise == [] and node.alive, node.output()
