@@ -1,5 +1,6 @@
-"""The `garrt sim` figure: chart, density, the own track, the targets' tracks with their domains at
-the closest approach, and every plan the planner published (lighter = earlier)."""
+"""The `garrt sim` figure: chart, density, the own track, the targets' tracks with each domain where
+the own ship came nearest to (or deepest into) it, and every plan the planner published (lighter =
+earlier)."""
 
 from __future__ import annotations
 
@@ -73,11 +74,14 @@ def plot_simulation(path: Path, record: SimRecord, setup: SimSetup, chart: Chart
         passed = target_pass(record.own, track, mmsi, setup.start_s) if len(record.own) else None
         label = f"target {mmsi}"
         if passed is not None:
-            ring = np.asarray(domain_polygon(passed.target_at_cpa, 0.0).exterior.coords)
+            ring = np.asarray(domain_polygon(passed.target_at_domain, 0.0).exterior.coords)
             ax.fill(ring[:, 0], ring[:, 1], color=colour, alpha=0.3)
-            ax.plot(*passed.own_at_cpa, "o", color=colour, ms=4)
-            label += f": CPA {passed.min_distance_m:.0f} m at {passed.t_cpa_s:.0f} s (domain drawn there)"
-        ax.plot(track[0, 2], track[0, 1], ">", color=colour, ms=7, label=label)
+            ax.plot(*passed.own_at_domain, "o", color=colour, ms=4)
+            label += (
+                f": CPA {passed.min_distance_m:.0f} m at {passed.t_cpa_s:.0f} s; domain drawn at {passed.t_domain_s:.0f} s, "
+                f"nearest to it (scaled distance {passed.domain_ratio_min:.2f}, < 1 inside)"
+            )
+        ax.plot(track[0, 2], track[0, 1], "D", color=colour, ms=6, label=label + " (start: diamond)")
     if len(record.own):
         ax.plot(record.own[:, 2], record.own[:, 1], "-", color="k", lw=1.6, label="own track")
         ax.plot(record.own[0, 2], record.own[0, 1], "s", color="C0", ms=8, label="own ship start")

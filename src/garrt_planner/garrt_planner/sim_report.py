@@ -64,8 +64,9 @@ class TargetPass:
     min_distance_m: float
     t_cpa_s: float  # scenario time of the closest approach
     domain_ratio_min: float  # smallest (ahead/a)^2 + (starboard/b)^2, square-rooted; < 1: inside
-    own_at_cpa: tuple[float, float]  # (east, north)
-    target_at_cpa: Vessel  # the target's state at the closest approach (for the plot)
+    t_domain_s: float  # scenario time of that smallest ratio (the deepest into, or nearest to, the domain)
+    own_at_domain: tuple[float, float]  # (east, north) then
+    target_at_domain: Vessel  # the target's state then (for the plot)
 
     @property
     def entered_domain(self) -> bool:
@@ -100,11 +101,12 @@ def target_pass(own: np.ndarray, track: np.ndarray, mmsi: int, start_s: float) -
     ahead, starboard = de * sin_c + dn * cos_c, de * cos_c - dn * sin_c
     a, b = domain_semi_axes(Vessel(0.0, 0.0, 0.0, 0.0, float(target[0, 4])))
     ratio = np.sqrt((ahead / a) ** 2 + (starboard / b) ** 2)
-    k = int(np.argmin(distance))
-    at_cpa = Vessel(float(target[k, 1]), float(target[k, 0]), float(target[k, 2]), float(target[k, 3]),
-                    float(target[k, 4]), mmsi)  # fmt: skip
+    k, j = int(np.argmin(distance)), int(np.argmin(ratio))
+    at_domain = Vessel(float(target[j, 1]), float(target[j, 0]), float(target[j, 2]), float(target[j, 3]),
+                       float(target[j, 4]), mmsi)  # fmt: skip
     return TargetPass(mmsi, float(target[0, 4]), float(distance[k]), float(own[k, 0] - start_s),
-                      float(ratio.min()), (float(own[k, 2]), float(own[k, 1])), at_cpa)  # fmt: skip
+                      float(ratio[j]), float(own[j, 0] - start_s), (float(own[j, 2]), float(own[j, 1])),
+                      at_domain)  # fmt: skip
 
 
 def depth_along(own: np.ndarray, chart: ChartData, setup: SimSetup) -> dict:
