@@ -1,0 +1,177 @@
+"""Random planning queries on the real Chesapeake chart, each plan checked by the independent verifier.
+
+Each query: a draught class, a start and a goal drawn uniformly in the water navigable for it
+(3-12 km apart), a random own course, and 0-3 targets (some placed on the straight line ahead and
+coming the other way or crossing, so that they are at risk). The plan is made on the SIMPLIFIED area
+and verified against the UNSIMPLIFIED area of the same chart (garrt_planner.verify.verify_points:
+legs in water at least draught + clearance deep, never in a target's domain, COLREGs side, turns).
+Writes bench/results/verify.json (counts by status, violations, planning-time percentiles, time).
+
+    python bench/verify_random_queries.py [--queries 1000] [--seed 1]
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import os
+import sys
+import time
+from collections import Counter
+from pathlib import Path
+
+import numpy as np
+import shapely
+
+REPO = Path(__file__).resolve().parents[1]
+for _package in ("garrt_enc", "garrt_ais_sim", "garrt_planner"):
+    sys.path.insert(0, str(REPO / "src" / _package))
+
+from garrt_planner.kinematics import OwnShip, Vessel  # noqa: E402
+from garrt_planner.planner import PlannerParameters, PlanningProblem, Status, plan  # noqa: E402
+from garrt_planner.rrt_star import SearchParameters  # noqa: E402
+from garrt_planner.verify import verify_points  # noqa: E402
+
+CELL = (
+    Path(os.environ.get("GARRT_SHARED_DATA", REPO.parent / "shared" / "data")) / "enc/US4MD81M/US4MD81M.000"
+)
+GEOFILTER = (
+    -76.52,
+    38.55,
+    -76.36,
+    38.85,
+)  # the bay around its deep channel, Cove Point to Annapolis approaches
+DRAUGHTS_M = (5.0, 7.0, 9.5)
+CLEARANCE_M = 0.5
+SIMPLIFY_M = 10.0
+DISTANCE_M = (3000.0, 12000.0)  # start-goal distance range
+KNOT = 1852.0 / 3600.0
+FOLLOWABLE = (Status.SUCCESS, Status.NO_RISK, Status.STAND_ON)
+SEARCH = {"time_budget_s": 1.0, "max_iterations": 5000, "step_m": 300.0}  # the default budget
+RESULT = REPO / "bench" / "results" / "verify.json"
+
+
+def build_areas(draughts=DRAUGHTS_M, geofilter=GEOFILTER) -> dict[float, tuple]:
+    """(simplified, raw) navigable areas per draught, in one frame."""
+    from garrt_enc.area_builder import build_navigable_area
+    from garrt_enc.chart_reader import read_charts
+
+    chart = read_charts([CELL])
+    areas = {}
+    for draught in draughts:
+        simplified, _ = build_navigable_area(chart, draught, CLEARANCE_M, geofilter, simplify_m=SIMPLIFY_M)
+        raw, _ = build_navigable_area(
+            chart, draught, CLEARANCE_M, geofilter, simplify_m=0.0, origin=simplified.frame
+        )
+        areas[draught] = (simplified, raw)
+    return areas
+
+
+def _pair(area, rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray]:
+    """A start and a goal in the same connected water, DISTANCE_M apart."""
+    sampler, parts = area.triangulation_sampler(), shapely.get_parts(area.geometry)
+    while True:
+        points = sampler.sample(64, rng)
+        gaps = np.linalg.norm(points[1:] - points[0], axis=1)
+        part = parts[shapely.contains_xy(parts, *points[0])]
+        same = shapely.contains_xy(part[0], points[1:, 0], points[1:, 1]) if len(part) else False
+        ok = np.flatnonzero((gaps >= DISTANCE_M[0]) & (gaps <= DISTANCE_M[1]) & same)
+        if len(ok):
+            return points[0], points[1 + ok[0]]
+
+
+def random_query(areas: dict, rng: np.random.Generator, index: int):
+    """(simplified area, raw area, own ship, goal, targets) of one query."""
+    draught = float(rng.choice(list(areas)))
+    simplified, raw = areas[draught]
+    start, goal = _pair(simplified, rng)
+    heading = math.atan2(*(goal - start))  # east, north -> course from north
+    course = (heading + rng.uniform(-1.0, 1.0)) % (2 * math.pi)
+    speed = rng.uniform(6.0, 14.0) * KNOT
+    length = float(rng.uniform(80.0, 250.0))
+    own = OwnShip(
+        float(start[0]), float(start[1]), course, speed, length, 0, draught, float(rng.uniform(200.0, 800.0))
+    )
+    targets = []
+    for k in range(int(rng.integers(0, 4))):
+        t_length = float(rng.uniform(50.0, 250.0))
+        t_speed = float(rng.uniform(2.0, 14.0) * KNOT)
+        if rng.random() < 0.6:  # on the line ahead: coming the other way, or crossing
+            at = start + rng.uniform(0.3, 0.8) * (goal - start)
+            t_course = (
+                heading + math.pi + rng.normal(0.0, 0.1) if rng.random() < 0.5 else heading - math.pi / 2
+            )
+            at = at - 200.0 * k * np.array([math.sin(t_course), math.cos(t_course)])
+        else:  # anywhere in the water, any course
+            at = simplified.triangulation_sampler().sample(1, rng)[0]
+            t_course = rng.uniform(0.0, 2 * math.pi)
+        targets.append(
+            Vessel(float(at[0]), float(at[1]), t_course % (2 * math.pi), t_speed, t_length, 1000 + k)
+        )
+    return simplified, raw, own, (float(goal[0]), float(goal[1])), targets
+
+
+def run_queries(areas: dict, count: int, seed: int = 1, progress: bool = True, search: dict = SEARCH) -> dict:
+    """Plan and verify `count` random queries; the summary that verify.json holds."""
+    rng = np.random.default_rng(seed)
+    statuses: Counter = Counter()
+    violations: list[dict] = []
+    planning_times, at_risk_queries = [], 0
+    start = time.perf_counter()
+    for i in range(count):
+        simplified, raw, own, goal, targets = random_query(areas, rng, i)
+        problem = PlanningProblem(simplified, own, goal, targets, plan_without_risk=True)
+        params = PlannerParameters(w1=0.0, w2=1.0, search=SearchParameters(seed=seed * 100003 + i, **search))
+        result = plan(problem, params)
+        statuses[result.status.name] += 1
+        planning_times.append(result.planning_time_s)
+        at_risk_queries += any(a.at_risk for a in result.assessments)
+        if result.status in FOLLOWABLE:
+            found = verify_points(result.points, own, goal, raw.geometry, targets, result.status.name)
+            violations += [{"query": i, "status": result.status.name, "violation": str(v)} for v in found]
+        if progress and (i + 1) % 50 == 0:
+            print(f"verify_random_queries: {i + 1}/{count}, {len(violations)} violation(s), "
+                  f"{dict(statuses)}", file=sys.stderr, flush=True)  # fmt: skip
+    times = np.array(planning_times)
+    budget = search["time_budget_s"]
+    return {
+        "queries": count,
+        "seed": seed,
+        "chart": CELL.name,
+        "geofilter": list(GEOFILTER),
+        "draughts_m": list(areas),
+        "search": search,
+        "statuses": dict(sorted(statuses.items())),
+        "queries_with_a_target_at_risk": at_risk_queries,
+        "verified_plans": sum(statuses[s.name] for s in FOLLOWABLE),
+        "violations": len(violations),
+        "violation_examples": violations[:20],
+        "planning_time_s": {
+            "median": float(np.median(times)),
+            "p99": float(np.percentile(times, 99)),
+            "max": float(times.max()),
+            "budget": budget,
+            "p99_within_budget_plus_10_percent": bool(np.percentile(times, 99) <= 1.1 * budget),
+        },
+        "seconds": time.perf_counter() - start,
+    }
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--queries", type=int, default=1000)
+    parser.add_argument("--seed", type=int, default=1)
+    parser.add_argument("--out", type=Path, default=RESULT)
+    args = parser.parse_args()
+    print("verify_random_queries: building the navigable areas ...", file=sys.stderr, flush=True)
+    areas = build_areas()
+    summary = run_queries(areas, args.queries, args.seed)
+    args.out.parent.mkdir(parents=True, exist_ok=True)
+    args.out.write_text(json.dumps(summary, indent=1) + "\n")
+    print(json.dumps({k: summary[k] for k in ("statuses", "violations", "planning_time_s", "seconds")}))
+    return 1 if summary["violations"] else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

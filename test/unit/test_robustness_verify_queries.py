@@ -1,0 +1,30 @@
+"""A small run of bench/verify_random_queries.py: random queries on the real Chesapeake chart, each
+plan verified against the unsimplified chart, target domains, COLREGs sides and turns: no violation."""
+
+from __future__ import annotations
+
+import importlib.util
+from pathlib import Path
+
+from data_paths import shared_data
+
+BENCH = Path(__file__).resolve().parents[2] / "bench" / "verify_random_queries.py"
+QUERIES = 40
+QUICK_SEARCH = {"time_budget_s": 0.5, "max_iterations": 3000, "step_m": 300.0}
+
+
+def _bench_module():
+    spec = importlib.util.spec_from_file_location("verify_random_queries", BENCH)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def test_random_queries_on_the_real_chart_have_no_violation():
+    shared_data("enc/US4MD81M/US4MD81M.000")
+    bench = _bench_module()
+    summary = bench.run_queries(bench.build_areas(), QUERIES, seed=7, progress=False, search=QUICK_SEARCH)
+    assert summary["violations"] == 0, summary["violation_examples"]
+    assert sum(summary["statuses"].values()) == QUERIES
+    assert summary["verified_plans"] >= QUERIES // 2, summary["statuses"]  # most queries give a path
+    assert summary["queries_with_a_target_at_risk"] > 0
