@@ -9,7 +9,7 @@ SOURCES := $(shell find src cmake -type f -not -name '*.pyc' -not -path '*/__pyc
            $(wildcard config/*.yaml)
 PYTEST_ARGS ?=
 
-.PHONY: setup test demo bench results lint format clean constraints
+.PHONY: setup test demo bench results lint format clean constraints fuzz
 
 setup: $(BUILD_STAMP)
 
@@ -35,6 +35,10 @@ demo: setup
 
 bench: setup
 	@source scripts/env.sh && python bench/run_all.py
+
+# Long fuzzing of the readers and the nodes (GARRT_LONG_FUZZ=1); results in bench/results/fuzz.json.
+fuzz: setup
+	@source scripts/env.sh && python bench/fuzz_long.py
 
 # docs/results.md and docs/figures/ from bench/results/*.json: run after `make bench`
 results: setup
