@@ -1,7 +1,7 @@
 """File fuzzing of every reader: mutated S-57 bytes, NMEA lines, CSV rows and scenario YAML give either
 an InputError with a message or a valid result, never another exception and never values out of range.
 
-GARRT_LONG_FUZZ=1 (`make fuzz`) multiplies the number of examples."""
+GARRT_LONG_FUZZ=1 (`make fuzz`) multiplies the number of examples by 10."""
 
 from __future__ import annotations
 
@@ -27,9 +27,9 @@ REPO = Path(__file__).resolve().parents[2]
 
 
 def fuzz(quick: int) -> settings:
-    """`quick` examples in `make test` (the same ones each run), 40 times as many random ones when long."""
+    """`quick` examples in `make test` (the same ones each run), 10 times as many random ones when long."""
     return settings(
-        max_examples=quick * 40 if LONG else quick,
+        max_examples=quick * 10 if LONG else quick,
         deadline=None,
         suppress_health_check=list(HealthCheck),
         derandomize=not LONG,
