@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 from scipy import linalg
+from scipy.signal import fftconvolve
 from scipy.stats import gaussian_kde
 
 from data_paths import shared_data
@@ -13,12 +14,14 @@ from garrt_ais_sim.ais_records import KNOT_M_S, AisRecords
 from garrt_enc.errors import InputError
 from garrt_enc.local_frame import LocalFrame
 from garrt_planner.density import (
+    DIRECT_KERNEL_TAPS,
     DensityParams,
     GridSpec,
     build_density_grid,
     filter_records,
     kde_grid,
     select_bandwidth,
+    smooth,
 )
 from garrt_planner.density_grid import DensityGrid, cached_density_grid
 
@@ -40,7 +43,8 @@ def _exact_kde(east, north, spec: GridSpec, bandwidth):
     return kde(np.vstack([e.ravel(), n.ravel()])).reshape(e.shape)
 
 
-@pytest.mark.parametrize("bandwidth", [(60.0, 60.0), (40.0, 90.0)])
+# the first two use the direct separable convolution, the last (kernel over 64 taps) the 2-D FFT
+@pytest.mark.parametrize("bandwidth", [(60.0, 60.0), (40.0, 90.0), (200.0, 300.0)])
 def test_fft_kde_matches_exact_kde_within_one_percent(bandwidth):
     rng = np.random.default_rng(7)
     # a lane, a crossing track and points beyond the grid's edge whose tails reach into it
@@ -52,6 +56,30 @@ def test_fft_kde_matches_exact_kde_within_one_percent(bandwidth):
     exact = _exact_kde(east, north, spec, bandwidth)
     assert np.abs(fft / fft.max() - exact / exact.max()).max() < 0.003  # brief: < 1 %; measured 0.06-0.2 %
     assert np.abs(fft - exact).max() < 0.01 * exact.max()  # also as a density in 1/m^2
+
+
+def test_direct_and_fft_smoothing_agree_and_keep_far_tails():
+    """The separable direct convolution against a 2-D FFT with the same kernel, and its tail."""
+    rng = np.random.default_rng(11)
+    counts = np.zeros((300, 260))
+    counts[150, 40] = 1e4  # one busy cell far from the rest, whose tail is many decades down
+    counts[rng.integers(0, 300, 5000), rng.integers(150, 260, 5000)] += rng.random(5000) * 50
+    bandwidth, resolution, cut = (60.0, 45.0), 20.0, 4.5
+    direct = smooth(counts, bandwidth, resolution, cut)
+    assert (2 * 14 + 1) + (2 * 11 + 1) <= 2 * DIRECT_KERNEL_TAPS  # so it takes the direct path
+    sigma = [np.sqrt(h * h - resolution**2 / 6.0) for h in bandwidth]
+    k = [
+        np.exp(-0.5 * (np.arange(-p, p + 1) * resolution / s) ** 2)
+        for p, s in zip((14, 11), sigma, strict=True)
+    ]
+    kernel = np.outer(k[0] / k[0].sum(), k[1] / k[1].sum())
+    reference = fftconvolve(counts, kernel, mode="same")
+    np.testing.assert_allclose(direct, reference, atol=1e-6 * reference.max())
+    # the busy cell's tail at the kernel's edge (4.7 sigma, 2e-5 of its peak): exact to float32 precision
+    north_edge, east_edge = 1e4 * kernel[28, 11], 1e4 * kernel[14, 22]
+    assert direct[150 + 14, 40] == pytest.approx(north_edge, rel=1e-5)
+    assert direct[150, 40 + 11] == pytest.approx(east_edge, rel=1e-5)
+    assert direct[150 + 15, 40] == 0.0  # beyond the cut
 
 
 def _records(lat, lon, sog_kn, draught) -> AisRecords:

@@ -17,6 +17,7 @@ from dataclasses import asdict, dataclass
 from pathlib import Path
 
 import numpy as np
+from scipy.ndimage import convolve1d
 from scipy.signal import fftconvolve
 
 from garrt_ais_sim.ais_readers import read_ais
@@ -31,6 +32,7 @@ SOG_MIN_KN = 0.5
 SOG_MAX_KN = 50.0
 KERNEL_CUT_SIGMA = 4.5  # kernel truncated at 4.5 bandwidths: drops 7e-6 of the mass per axis
 MAX_GRID_CELLS = 4096 * 4096
+DIRECT_KERNEL_TAPS = 64  # up to this many taps per axis a direct separable convolution beats the FFT
 BANDWIDTH_SELECTORS = ("silverman", "scott", "isj")
 
 
@@ -185,28 +187,31 @@ def linear_binning(east: np.ndarray, north: np.ndarray, spec: GridSpec) -> np.nd
 
     Points outside the outermost centres are dropped (callers pad the grid by the kernel's reach).
     Cell coordinates are float32 (a 4096-cell grid still resolves 1/4000 of a cell): half the memory
-    traffic of float64, which is what this loop over millions of points is bound by.
+    traffic of float64, which is what this loop over millions of points is bound by. The cell index
+    is built as intp and the weights as float64, the types np.bincount works in: it would otherwise
+    copy the 1e7-long arrays to them in each of its four calls.
     """
     inv = 1.0 / spec.resolution
     r = np.subtract(north, spec.north0, dtype=np.float32)
     r *= inv
     c = np.subtract(east, spec.east0, dtype=np.float32)
     c *= inv
-    inside = (r >= 0) & (r < spec.rows - 1) & (c >= 0) & (c < spec.cols - 1)
-    if not inside.all():
+    if len(r) and not (r.min() >= 0 and r.max() < spec.rows - 1 and c.min() >= 0 and c.max() < spec.cols - 1):
+        inside = (r >= 0) & (r < spec.rows - 1) & (c >= 0) & (c < spec.cols - 1)  # NaN is outside
         r, c = r[inside], c[inside]
-    r0, c0 = r.astype(np.int32), c.astype(np.int32)
-    fr, fc = r - r0, c - c0
-    index = r0 * np.int32(spec.cols)
+    r0, c0 = r.astype(np.intp), c.astype(np.intp)
+    fr, fc = r - r0, c - c0  # float64
+    index = r0 * spec.cols
     index += c0
     size = spec.rows * spec.cols
     # Per cell, the count and the sums of fr, fc and fr*fc of its points give all four corner weights:
     # (0,0) gets sum (1-fr)(1-fc), (0,1) sum fc(1-fr), (1,0) sum fr(1-fc), (1,1) sum fr*fc. One
     # unweighted and three weighted bincounts instead of four weighted ones and their weight arrays.
-    n = np.bincount(index, None, size).astype(np.float64)
+    n = np.bincount(index, None, size)
     m_r = np.bincount(index, fr, size)
     m_c = np.bincount(index, fc, size)
-    m_rc = np.bincount(index, fr * fc, size)
+    fr *= fc
+    m_rc = np.bincount(index, fr, size)
     counts = n - m_r - m_c + m_rc
     counts[1:] += (m_c - m_rc)[:-1]
     counts[spec.cols :] += (m_r - m_rc)[: -spec.cols]
@@ -228,13 +233,21 @@ def smooth(
     f (1 - f) resolution^2 per axis, resolution^2 / 6 on average; the sampled kernel's variance is
     reduced by as much so that the result has the bandwidth asked for (this halves the error at a
     resolution of h / 2).
+
+    H is diagonal, so the kernel is the outer product of two 1-D kernels. Short ones are applied
+    directly along each axis in float32 (about half the time of a 2-D FFT at 27 taps, and each value
+    keeps its own relative precision, so far tails do not drown in FFT round-off of the peak); long
+    ones by one 2-D FFT convolution, whose cost does not grow with the kernel.
     """
     pad_rows, pad_cols = kernel_pad(bandwidth, resolution, cut_sigma)
     sigma_n, sigma_e = (math.sqrt(h * h - resolution * resolution / 6.0) for h in bandwidth)
     kernel_n = np.exp(-0.5 * (np.arange(-pad_rows, pad_rows + 1) * resolution / sigma_n) ** 2)
     kernel_e = np.exp(-0.5 * (np.arange(-pad_cols, pad_cols + 1) * resolution / sigma_e) ** 2)
-    kernel = np.outer(kernel_n / kernel_n.sum(), kernel_e / kernel_e.sum())
-    return fftconvolve(counts, kernel, mode="same")
+    kernel_n, kernel_e = kernel_n / kernel_n.sum(), kernel_e / kernel_e.sum()
+    if len(kernel_n) + len(kernel_e) > 2 * DIRECT_KERNEL_TAPS:
+        return fftconvolve(counts, np.outer(kernel_n, kernel_e), mode="same")
+    along_east = convolve1d(counts.astype(np.float32), kernel_e.astype(np.float32), axis=1, mode="constant")
+    return convolve1d(along_east, kernel_n.astype(np.float32), axis=0, mode="constant")
 
 
 def padded_spec(spec: GridSpec, bandwidth: tuple[float, float], cut_sigma: float) -> GridSpec:
@@ -250,7 +263,9 @@ def density_from_counts(
     smoothed = smooth(counts, bandwidth, spec.resolution, cut_sigma)
     pad_rows, pad_cols = (p + 1 for p in kernel_pad(bandwidth, spec.resolution, cut_sigma))
     inner = smoothed[pad_rows : pad_rows + spec.rows, pad_cols : pad_cols + spec.cols]
-    return np.maximum(inner, 0.0) / (max(n, 1) * spec.resolution**2)  # FFT round-off can dip below 0
+    density = np.maximum(inner, 0.0, dtype=np.float64)  # FFT round-off can dip below 0
+    density /= max(n, 1) * spec.resolution**2
+    return density
 
 
 def kde_grid(
