@@ -127,6 +127,7 @@ class RRTStar:
         self.n = 0
         self.goal_index = -1
         self.grid = _GridIndex(params.step_m)
+        self._block: tuple = (None, -1, None, None)  # (point, nodes, indices, squared distances)
         self._add(self.start, -1, 0.0, own.course, math.inf)
         self.best_cost = math.inf
         self._batch: np.ndarray = np.zeros((0, 2))
@@ -213,20 +214,28 @@ class RRTStar:
                 candidates += self.grid.ring(ix, iy, k)
                 if candidates:
                     idx = np.array(candidates)
-                    d2 = ((self.pos[idx] - p) ** 2).sum(axis=1)
+                    d = self.pos[idx] - p
+                    d2 = d[:, 0] * d[:, 0] + d[:, 1] * d[:, 1]
+                    if k == 1:  # the 3 x 3 block of p: Near reuses it when p is not moved
+                        self._block = (p, self.n, idx, d2)
                     j = int(d2.argmin())
                     if d2[j] <= (k * self.grid.cell) ** 2:
                         return int(idx[j])
-        d2 = ((self.pos[: self.n] - p) ** 2).sum(axis=1)
+        d = self.pos[: self.n] - p
+        d2 = d[:, 0] * d[:, 0] + d[:, 1] * d[:, 1]
         if self.goal_index >= 0:
             d2[self.goal_index] = math.inf
         return int(d2.argmin())
 
     def _near(self, p: np.ndarray, radius: float) -> np.ndarray:
-        idx = np.array(self.grid.block(p[0], p[1]), dtype=np.int64)
-        if len(idx):
-            idx = idx[((self.pos[idx] - p) ** 2).sum(axis=1) <= radius * radius]
-        return idx
+        point, n, idx, d2 = self._block
+        if not (p is point and n == self.n):
+            idx = np.array(self.grid.block(p[0], p[1]), dtype=np.int64)
+            if not len(idx):
+                return idx
+            d = self.pos[idx] - p
+            d2 = d[:, 0] * d[:, 0] + d[:, 1] * d[:, 1]
+        return idx[d2 <= radius * radius]
 
     def _radius(self) -> float:
         n = self.n
