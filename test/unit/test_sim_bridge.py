@@ -23,7 +23,7 @@ from garrt_enc.errors import InputError
 from garrt_enc.synthetic_chart import default_chart_path
 from garrt_planner.scenario import load_scenario
 from garrt_planner.sim_cli import prepare_report_dir
-from garrt_planner.sim_report import SimRecord, depth_along, first_risk, target_pass
+from garrt_planner.sim_report import PlanRecord, SimRecord, depth_along, first_risk, target_pass, write_report
 from garrt_planner.sim_setup import make_setup
 
 DEMO = "config/demo.yaml"
@@ -177,3 +177,26 @@ def test_report_directory_rules(tmp_path):
     (tmp_path / "file").write_text("")
     with pytest.raises(InputError, match="not a directory"):
         prepare_report_dir(tmp_path / "file", force=True)
+
+
+def test_report_files_from_a_record(demo_setup, tmp_path):
+    setup, chart = demo_setup
+    lat, lon = np.array(setup.route_latlon).T
+    east, north = setup.frame.to_local(lon, lat)
+    t = START_S + np.arange(len(east)) * 100.0
+    own = np.column_stack([t, north, east, np.full_like(t, 1.5), np.full_like(t, 6.0)])
+    target = np.column_stack(
+        [t, north + 1000.0, east, np.full_like(t, 1.5), np.full_like(t, 6.0), np.full_like(t, 100.0)]
+    )
+    plan = PlanRecord(START_S + 50.0, "SUCCESS", "HEAD_ON", 7, np.column_stack([north, east, np.full_like(t, 200.0)]),
+                      "test", 0.5)  # fmt: skip
+    record = SimRecord(own=own, targets={7: target}, plans=[plan], statuses={"n": ("OK", "fine")}, area=None,
+                       density=None, stop_reason="goal reached", wall_s=1.0, exit_codes={"n": 0})  # fmt: skip
+    summary = write_report(record, setup, chart, tmp_path)
+    written = json.loads((tmp_path / "report.json").read_text())
+    assert written["reached_goal"] and written["plans_by_status"] == {"SUCCESS": 1}
+    assert written["targets"][0]["min_distance_m"] == pytest.approx(1000.0, abs=1e-6)
+    assert not written["entered_any_domain"] and written["depth"]["ok"]
+    assert summary["first_evasive_plan_s"] == pytest.approx(50.0)
+    assert (tmp_path / "report.png").stat().st_size > 10_000
+    assert len((tmp_path / "track.csv").read_text().splitlines()) == len(t) + 1

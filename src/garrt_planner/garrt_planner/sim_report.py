@@ -207,8 +207,9 @@ def summarise(record: SimRecord, setup: SimSetup, chart: ChartData) -> dict:
                 "length_m": p.length_m,
                 "min_distance_m": p.min_distance_m,
                 "t_cpa_s": p.t_cpa_s,
-                "domain_semi_axes_m": list(domain_semi_axes(p.target_at_cpa)),
+                "domain_semi_axes_m": list(domain_semi_axes(p.target_at_domain)),
                 "domain_ratio_min": p.domain_ratio_min,
+                "t_domain_ratio_min_s": p.t_domain_s,
                 "entered_domain": p.entered_domain,
             }  # fmt: skip
             for p in passes
