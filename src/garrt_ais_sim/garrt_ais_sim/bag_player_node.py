@@ -7,6 +7,7 @@ topics played. With `publish_clock` the bag time goes out on /clock every `clock
 time, for nodes running with use_sim_time:=true. `wait_for_subscribers_s` holds the start until
 every played topic has a subscriber (or that time has passed). When the bag is done the node stays
 up and says so on /diagnostics.
+Parameters are read once, at start-up.
 """
 
 from __future__ import annotations

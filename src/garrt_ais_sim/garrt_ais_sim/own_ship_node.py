@@ -14,6 +14,7 @@ Time: by default the ship moves with the node clock (wall time, or /clock with u
 every `clock_period_s` of wall time, advancing `clock_rate` simulated seconds per wall second from
 `clock_start_s` (0: the wall time at start), and every other node runs with use_sim_time:=true.
 The clock starts when the ship is placed.
+Parameters are read once, at start-up.
 """
 
 from __future__ import annotations

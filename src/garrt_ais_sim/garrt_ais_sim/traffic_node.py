@@ -10,6 +10,7 @@ Outputs: their true states on `targets` (VesselStateArray, every `targets_period
 tracker's picture) and AIS reports on `ais/reports` (AisReport) at the ITU-R M.1371 class A intervals,
 stamped with their own time, with optional Gaussian position noise and dropouts. Positions are in
 the map frame of `origin_lat`/`origin_lon`, or of the first `navigable_area` when those are NaN.
+Parameters are read once, at start-up.
 """
 
 from __future__ import annotations
