@@ -28,9 +28,9 @@ from garrt_planner.scenario import (
 from garrt_planner.verify import verify_plan
 
 F_SAMPLE_SPACING_M = 10.0  # the density is read along each path at this spacing
-# The scenarios' 1 s budget mostly returns the first solution on this chart; 10 s lets RRT* converge
-TIME_BUDGET_S = 10.0
-MAX_ITERATIONS = 1_000_000
+# An iteration cap without a time budget makes each plan the same on every run (fixed seed); the
+# weighted plan is also made with the scenario's own budget, for comparison.
+ITERATIONS = 20_000
 
 
 def mean_density_along(points: np.ndarray, density) -> float:
@@ -67,21 +67,26 @@ def encounter(name: str, scenario_path: Path, traffic: Path, out_dir: Path) -> d
     area = load_area(scenario)
     density = load_density(scenario, area)
     problem = build_problem(scenario, area, density)
-    params = planner_parameters(scenario, time_budget_s=TIME_BUDGET_S, max_iterations=MAX_ITERATIONS)
+    scenario_params = planner_parameters(scenario)
+    search = dataclasses.replace(scenario_params.search, time_budget_s=None, max_iterations=ITERATIONS)
+    params = dataclasses.replace(scenario_params, search=search)
     weighted = plan(problem, params)
+    in_scenario_budget = plan(problem, scenario_params)
     shortest = plan(problem, PlannerParameters(w1=0.0, w2=params.w2, search=params.search))
     title = (f"{scenario.name}: w1 = {params.w1:g} (solid) vs w1 = 0 (dashed)\n"
-             f"F: generated traffic, D >= {scenario.own_ship.draught_m:g} m; {TIME_BUDGET_S:g} s per plan")  # fmt: skip
+             f"F: generated traffic, D >= {scenario.own_ship.draught_m:g} m; {ITERATIONS:,} iterations per plan")  # fmt: skip
     path = checked_png(plot_plan(out_dir / f"fig4_{name}.png", problem, weighted, shortest, title))
     return {
         "figure": path.name,
         "scenario": scenario_path.name,
         "w1": params.w1,
         "w2": params.w2,
-        "time_budget_s": params.search.time_budget_s,
+        "iterations": ITERATIONS,
+        "scenario_time_budget_s": scenario_params.search.time_budget_s,
         "density_positions": density.positions,
         "weighted": _summary(weighted, scenario, density),
         "shortest_w1_0": _summary(shortest, scenario, density),
+        "weighted_in_scenario_budget": _summary(in_scenario_budget, scenario, density),
     }
 
 

@@ -155,11 +155,15 @@ def encounter_section(fig: dict) -> str:
     for name, e in fig.items():
         rows.append(_plan_row(name, f"w1 = {e['w1']:g}, w2 = {e['w2']:g}", e["weighted"]))
         rows.append(_plan_row(name, "w1 = 0", e["shortest_w1_0"]))
+    for name, e in fig.items():
+        rows.append(_plan_row(name, f"w1 = {e['w1']:g}, {e['scenario_time_budget_s']:g} s budget",
+                              e["weighted_in_scenario_budget"]))  # fmt: skip
     any_e = next(iter(fig.values()))
     text += (
         f"\nEach scenario of `config/` planned with the density of the generated traffic of vessels at "
-        f"least as deep as the own ship ({any_e['density_positions']:,} positions), {any_e['time_budget_s']:g} s "
-        "per plan; each plan checked by `garrt_planner.verify` against the unsimplified chart and the "
+        f"least as deep as the own ship ({any_e['density_positions']:,} positions), {any_e['iterations']:,} "
+        "iterations per plan and no time budget, so that each plan is the same on every run (the last rows: "
+        f"the weighted plan with the scenarios' own budget of {any_e['scenario_time_budget_s']:g} s); each plan checked by `garrt_planner.verify` against the unsimplified chart and the "
         "targets' motion. Mean F: the normalised density averaged along the path.\n\n"
     )
     text += _table(["scenario", "weights", "status", "length [km]", "cost", "mean F", "iterations", "time [s]",
@@ -202,7 +206,7 @@ def sampling_section(fig: dict) -> str:
              ", ".join(f"{_s(v, 1)}" for v in r["single_draw_speedup"].values())]
             for name, r in regions.items()]  # fmt: skip
     text += _table(
-        ["region", "", "area ratio", "water [km²]", "vertices", "triangles",
+        ["region", "name", "area ratio", "water [km²]", "vertices", "triangles",
          *[f"speed-up n={int(n):,}" for n in counts], "M samples/s rej./tri. at max n",
          "speed-up, one per call (n = 10, 100, 1000)"], rows)  # fmt: skip
     return text + "\n"
@@ -379,6 +383,22 @@ def comparison_section(report: dict) -> str:
     return text
 
 
+def not_reproduced(densities: dict) -> str:
+    text = (
+        "## Not reproduced\n\n"
+        "- Fig. 1 of the paper (the COLREGs rules 13-15) is a drawing, not a result.\n"
+        "- The paper's Little Belt and Great Belt regions: without a free Danish ENC the charts here are the "
+        "US cell's, and the chart densities come from generated traffic, not from years of real AIS.\n"
+    )
+    danish = densities.get("danish", {})
+    if danish.get("known_draught_in_region") == 0:
+        text += (
+            "- Densities of real AIS for D > 0: the 5-minute Danish sample has no position of known draught "
+            "in the Great Belt box (Fig. 3).\n"
+        )
+    return text
+
+
 def write_results(path: Path, report: dict, bench: dict) -> None:
     figures = report["figures"]
     sections = [
@@ -391,6 +411,7 @@ def write_results(path: Path, report: dict, bench: dict) -> None:
         planner_section(figures["fig6_planner"]),
         kde_section(figures["fig7_density"]),
         comparison_section(report),
+        not_reproduced(figures["fig3_densities"]),
     ]
     seconds = ", ".join(f"{name} {t:.0f} s" for name, t in report["seconds"].items())
     benches = {"chart": None, "density": "total_s", "sampling": "total_s", "planner": "wall_time_s"}
