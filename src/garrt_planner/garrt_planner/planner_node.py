@@ -503,8 +503,15 @@ class PlannerNode(Node):
             density,
             plan_without_risk=True,
         )
-        result = plan(problem, self._planner_parameters(values))
-        response.plan = waypoint_sequence(result, self.get_clock().now().to_msg())
+        stamp = self.get_clock().now().to_msg()
+        try:
+            result = plan(problem, self._planner_parameters(values))
+        except Exception as error:  # as on the worker: a bad setting or a planner bug must not end the node
+            status = Status.INVALID_INPUT if isinstance(error, ValueError) else Status.NO_PATH
+            response.plan = status_only(status, f"planning failed: {error}", stamp)
+            self._status.error(f"plan_path failed: {error!r}")
+            return response
+        response.plan = waypoint_sequence(result, stamp)
         return response
 
     def destroy_node(self) -> None:
