@@ -162,6 +162,10 @@ def _draw_times(samplers: dict, counts: list[int], runs: int, one_per_call: bool
     process waits for a core on a shared machine."""
     times = {(name, clock): np.empty((runs, len(counts))) for name in samplers for clock in ("wall", "cpu")}
     for run in range(runs):
+        for (
+            sampler
+        ) in samplers.values():  # untimed: the first small draw after a large one pays for cold caches
+            sampler.sample(SAMPLE_COUNTS[0], rng)
         for j, n in enumerate(counts):
             for name, sampler in samplers.items():  # interleaved: both see the same machine state
                 times[name, "wall"][run, j], times[name, "cpu"][run, j] = _draw(sampler, n, one_per_call, rng)
