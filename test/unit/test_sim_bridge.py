@@ -163,8 +163,7 @@ def test_depth_along_reads_the_raw_chart_under_the_track(demo_setup):
 def test_report_directory_rules(tmp_path):
     fresh = tmp_path / "new"
     prepare_report_dir(fresh, force=False)
-    assert fresh.is_dir()
-    (fresh / "report.json").write_text(json.dumps({"generator": "garrt sim"}))
+    assert json.loads((fresh / "report.json").read_text())["stop_reason"] == "running"  # marked at once
     (fresh / "run").mkdir()
     (fresh / "run" / "old.log").write_text("x")
     prepare_report_dir(fresh, force=False)  # an earlier report of garrt sim is replaced

@@ -56,6 +56,8 @@ def prepare_report_dir(out: Path, force: bool) -> None:
     if _is_sim_report(out / "report.json") and (out / RUN_DIR).is_dir():
         shutil.rmtree(out / RUN_DIR)  # the previous run's logs and parameters, written by garrt sim
     out.mkdir(parents=True, exist_ok=True)
+    # Marks the directory as this command's at once, so a run cut short is recognised (and replaced) next time.
+    (out / "report.json").write_text(json.dumps({"generator": "garrt sim", "stop_reason": "running"}) + "\n")
 
 
 def _is_sim_report(path: Path) -> bool:
