@@ -46,6 +46,7 @@ class DensityGrid:
     positions: int  # AIS positions that contributed
     metadata: dict = field(default_factory=dict)  # region, sog range, inputs hash, ...
     _flat: list | None = field(default=None, init=False, repr=False, compare=False)
+    _gather: tuple | None = field(default=None, init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         self.values = np.ascontiguousarray(self.values, dtype=np.float32)
@@ -143,8 +144,10 @@ class DensityGrid:
         the trapezoid sum then subtracts. The planner calls this once per iteration on a few short
         edges, so the cost is the number of numpy calls, not the number of samples.
         """
-        starts, ends = np.atleast_2d(np.asarray(starts, float)), np.atleast_2d(np.asarray(ends, float))
-        if starts.shape != ends.shape or starts.shape[1] != 2:
+        starts, ends = np.asarray(starts, float), np.asarray(ends, float)
+        starts = starts[None] if starts.ndim == 1 else starts  # cheaper than np.atleast_2d per call
+        ends = ends[None] if ends.ndim == 1 else ends
+        if starts.shape != ends.shape or starts.ndim != 2 or starts.shape[1] != 2:
             raise ValueError(
                 f"starts and ends must be (k, 2) arrays of the same shape, got {starts.shape}, {ends.shape}"
             )
@@ -159,26 +162,33 @@ class DensityGrid:
         s = np.arange(n) / steps[:, None]
         np.minimum(s, 1.0, out=s)
         # (2, k, n) fractional (row, col) of every sample
-        origin = np.array([[self.north0], [self.east0]])
+        origin = self._gather_constants()[4]
         p = ((starts[:, ::-1].T - origin) / res)[:, :, None] + (delta[:, ::-1].T / res)[:, :, None] * s
         f = self._bilinear(p)
         trapezoid = f.sum(axis=1) - 0.5 * f[:, 0] - (n - 0.5 - steps) * f[:, -1]
         return length - trapezoid * (length / steps)
 
+    def _gather_constants(self) -> tuple:
+        """The flat grid and the (2, 1, 1)-shaped bounds, corner offsets and origin _bilinear uses."""
+        if self._gather is None:
+            rows, cols = self.values.shape
+            last = np.array([rows - 1.0, cols - 1.0]).reshape(2, 1, 1)
+            corners = np.array([0, 1, cols, cols + 1]).reshape(4, 1, 1)
+            origin = np.array([[self.north0], [self.east0]])
+            self._gather = (self.values.reshape(-1), last, (last - 1.0).astype(np.intp), corners, origin)
+        return self._gather
+
     def _bilinear(self, p: np.ndarray) -> np.ndarray:
-        """F at fractional (row, col) p[0], p[1] (any equal shapes), 0 outside, in one gather."""
-        flat = self.values.reshape(-1)
-        rows, cols = self.values.shape
-        last = np.array([rows - 1.0, cols - 1.0]).reshape((2,) + (1,) * (p.ndim - 1))
+        """F at fractional (row, col) p[0], p[1] of a (2, k, n) array, 0 outside, in one gather."""
+        flat, last, last_cell, corners, _ = self._gather_constants()
         clipped = np.maximum(p, 0.0)
         np.minimum(clipped, last, out=clipped)
         same = clipped == p  # inside the outermost cell centres
         cell = clipped.astype(np.intp)
-        np.minimum(cell, (last - 1.0).astype(np.intp), out=cell)  # the far edge belongs to the last cell
+        np.minimum(cell, last_cell, out=cell)  # the far edge belongs to the last cell
         clipped -= cell
         fr, fc = clipped
-        corners = np.array([0, 1, cols, cols + 1]).reshape((4,) + (1,) * (p.ndim - 1))
-        f00, f01, f10, f11 = flat[cell[0] * cols + cell[1] + corners]
+        f00, f01, f10, f11 = flat[cell[0] * self.values.shape[1] + cell[1] + corners]
         top = f00 + (f01 - f00) * fc
         return (top + (f10 + (f11 - f10) * fc - top) * fr) * (same[0] & same[1])
 
