@@ -43,7 +43,10 @@ class PathCost:
         return self.density is not None and self.w1 > 0.0
 
     def edge_costs(self, starts: np.ndarray, ends: np.ndarray) -> np.ndarray:
-        starts, ends = np.atleast_2d(starts), np.atleast_2d(ends)
+        # np.atleast_2d costs more than these checks on the planner's hot path
+        starts, ends = np.asarray(starts), np.asarray(ends)
+        starts = starts[None] if starts.ndim == 1 else starts
+        ends = ends[None] if ends.ndim == 1 else ends
         lengths = np.hypot(ends[:, 0] - starts[:, 0], ends[:, 1] - starts[:, 1])
         cost = self.w2 * lengths
         if self.uses_density:
