@@ -27,6 +27,7 @@ import os
 import platform
 import sys
 import time
+from collections.abc import Callable, Iterator
 from pathlib import Path
 
 import numpy as np
@@ -65,6 +66,7 @@ PAPER_CONFIGURE_S = {
     "triangulation": {"GB": (0.4730, 0.0115), "LB": (0.4299, 0.0108)},
 }
 REJECTION_STAGES = ("filter", "crop")
+CLOCKS: dict[str, Callable[[], float]] = {"cpu": time.thread_time, "wall": time.perf_counter}
 
 
 def _progress(message: str) -> None:
@@ -80,20 +82,17 @@ def _stats(values: list[float]) -> dict[str, float]:
     }
 
 
-CLOCKS = {"cpu": time.thread_time, "wall": time.perf_counter}
-
-
 class _StageClock:
     """Stands in for the `time` module that area_builder's stage clock reads, so that BuildStats
     times its stages with the chosen clock (the thread's CPU time leaves out the time the process
     waits for a core on a shared machine)."""
 
-    def __init__(self, clock) -> None:
+    def __init__(self, clock: Callable[[], float]) -> None:
         self.perf_counter = clock
 
 
 @contextlib.contextmanager
-def stage_clock(name: str):
+def stage_clock(name: str) -> Iterator[Callable[[], float]]:
     area_builder.time = _StageClock(CLOCKS[name])
     try:
         yield CLOCKS[name]

@@ -1,21 +1,16 @@
 """docs/results.md from the figure scripts' numbers and the benchmark JSON files.
 
-Only the paper's own numbers are constants here (named PAPER_*); every other number is read from
-`report` (the figure scripts of this run) or `bench` (bench/results/*.json). A missing benchmark is
-said to be missing.
+Every number is read from `report` (the figure scripts of this run) or `bench` (bench/results/*.json);
+the paper's Table 1 and area ratios come with sampling.json, the paper's one sentence on the area
+ratio's effect is quoted below. A missing benchmark is said to be missing.
 """
 
 from __future__ import annotations
 
 from pathlib import Path
 
-# The paper's Results section (Enevoldsen & Galeazzi 2021): Table 1 in seconds, the area ratios of
-# Fig. 5, and "an area ratio difference of about 14% ... produces a change of about 40% in computational time".
-PAPER_TABLE1_S = {
-    "Rejection": {"GB": (0.3501, 0.0087), "LB": (0.3469, 0.0063)},
-    "Triangulation": {"GB": (0.4730, 0.0115), "LB": (0.4299, 0.0108)},
-}
-PAPER_AREA_RATIO = {"GB": 0.2677, "LB": 0.4065}
+# The paper's Results section (Enevoldsen & Galeazzi 2021): "an area ratio difference of about 14%
+# between the Great Belt and Little Belt study-cases produces a change of about 40% in computational time".
 PAPER_AREA_RATIO_DIFFERENCE = 0.14
 PAPER_TIME_CHANGE = 0.40
 
@@ -206,7 +201,7 @@ def sampling_section(fig: dict) -> str:
              ", ".join(f"{_s(v, 1)}" for v in r["single_draw_speedup"].values())]
             for name, r in regions.items()]  # fmt: skip
     text += _table(
-        ["region", "name", "area ratio", "water [km²]", "vertices", "triangles",
+        ["region", "name", "area ratio", "water [km²]", "vertices (unsimplified)", "triangles",
          *[f"speed-up n={int(n):,}" for n in counts], "M samples/s rej./tri. at max n",
          "speed-up, one per call (n = 10, 100, 1000)"], rows)  # fmt: skip
     return text + "\n"
@@ -222,7 +217,7 @@ def table1_section(fig: dict) -> str:
     header += ["paper GB (μ, σ)", "paper LB (μ, σ)"]
     rows = []
     for scheme in ("rejection", "triangulation"):
-        paper = PAPER_TABLE1_S[scheme.capitalize()]
+        paper = fig["paper"]["configure_s"][scheme]
         for clock in ("cpu", "wall"):
             row = [scheme.capitalize(), clock]
             for n in names:
@@ -318,22 +313,26 @@ def comparison_section(report: dict) -> str:
     rej = [r["configure_s"]["cpu"]["rejection"]["mean"] for r in regions]
     tri = [r["configure_s"]["cpu"]["triangulation"]["mean"] for r in regions]
     extra = [t - r for t, r in zip(tri, rej, strict=True)]
-    paper_extra = [
-        PAPER_TABLE1_S["Triangulation"][k][0] - PAPER_TABLE1_S["Rejection"][k][0] for k in ("GB", "LB")
-    ]
+    paper_s = {
+        scheme: [v[0] for v in by_region.values()]
+        for scheme, by_region in sampling["paper"]["configure_s"].items()
+    }
+    paper_ratio = sampling["paper"]["area_ratio"]
+    paper_extra = [t - r for t, r in zip(paper_s["triangulation"], paper_s["rejection"], strict=True)]
     ratio_gap = high["area_ratio"] - low["area_ratio"]
     more = (
         "more" if min(extra) > 0 else ("less" if max(extra) < 0 else "more in one region, less in the other,")
     )
-    paper_mean = sum(v[0] for scheme in PAPER_TABLE1_S.values() for v in scheme.values()) / 4
+    paper_mean = sum(paper_s["rejection"] + paper_s["triangulation"]) / 4
     shorter = paper_mean / (sum(rej + tri) / 4)
     text += (
         f"- **Area ratios.** {names[0]} {low['area_ratio']:.4f} and {names[1]} {high['area_ratio']:.4f} "
-        f"against the paper's Great Belt {PAPER_AREA_RATIO['GB']} and Little Belt {PAPER_AREA_RATIO['LB']}: "
+        f"against the paper's Great Belt {paper_ratio['GB']} and Little Belt {paper_ratio['LB']}: "
         "the two geofilters were chosen on the US chart to bracket a low and a higher ratio like the paper's.\n"
         f"- **Table 1.** Configuring takes {rej[0]:.3f}/{rej[1]:.3f} CPU s for rejection and {tri[0]:.3f}/{tri[1]:.3f} s "
-        f"for triangulation here ({names[0]}/{names[1]}), against the paper's 0.350/0.347 s and 0.473/0.430 s "
-        f"(GB/LB). Triangulation costs {more} to set up than rejection: {extra[0]:+.3f}/{extra[1]:+.3f} s here, "
+        f"for triangulation here ({names[0]}/{names[1]}), against the paper's "
+        f"{'/'.join(f'{v:.3f}' for v in paper_s['rejection'])} s and "
+        f"{'/'.join(f'{v:.3f}' for v in paper_s['triangulation'])} s (GB/LB). Triangulation costs {more} to set up than rejection: {extra[0]:+.3f}/{extra[1]:+.3f} s here, "
         f"{paper_extra[0]:+.3f}/{paper_extra[1]:+.3f} s in the paper. The absolute times are about "
         f"{shorter:.0f}x shorter here: the US cell at 1:80,000 has {low['vertices_unsimplified']:,} and "
         f"{high['vertices_unsimplified']:,} boundary vertices in the two regions, while the paper notes that its "
