@@ -7,8 +7,9 @@ used. Every own-ship state (5 per simulated second) is checked:
   target, along its course): the smallest scaled distance, below 1 inside;
 - the depth under the keel: the DRVAL1 of the depth areas under each point (the shallowest where
   cells overlap) minus the draught, to be at least the clearance;
-- the time from the first give-way risk (garrt_planner.colregs on the recorded states) to the first
-  evasive plan (status SUCCESS).
+- the time from the first give-way risk (garrt_planner.colregs on the recorded states, sampled every
+  RISK_SAMPLE_PERIOD_S) to the first evasive plan (status SUCCESS); negative when the planner, on its
+  own AIS tracks, acted before the recorded states showed the risk.
 """
 
 from __future__ import annotations
