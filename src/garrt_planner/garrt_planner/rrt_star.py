@@ -215,14 +215,16 @@ class RRTStar:
                 if candidates:
                     idx = np.array(candidates)
                     d = self.pos[idx] - p
-                    d2 = d[:, 0] * d[:, 0] + d[:, 1] * d[:, 1]
+                    d *= d
+                    d2 = d[:, 0] + d[:, 1]
                     if k == 1:  # the 3 x 3 block of p: Near reuses it when p is not moved
                         self._block = (p, self.n, idx, d2)
                     j = int(d2.argmin())
                     if d2[j] <= (k * self.grid.cell) ** 2:
                         return int(idx[j])
         d = self.pos[: self.n] - p
-        d2 = d[:, 0] * d[:, 0] + d[:, 1] * d[:, 1]
+        d *= d
+        d2 = d[:, 0] + d[:, 1]
         if self.goal_index >= 0:
             d2[self.goal_index] = math.inf
         return int(d2.argmin())
@@ -234,7 +236,8 @@ class RRTStar:
             if not len(idx):
                 return idx
             d = self.pos[idx] - p
-            d2 = d[:, 0] * d[:, 0] + d[:, 1] * d[:, 1]
+            d *= d
+            d2 = d[:, 0] + d[:, 1]
         return idx[d2 <= radius * radius]
 
     def _radius(self) -> float:
@@ -245,20 +248,19 @@ class RRTStar:
 
     # --- feasibility of candidate edges ---------------------------------------------------------
     def _edges_from(
-        self, parents: np.ndarray, point: np.ndarray
+        self, parents: np.ndarray, point: np.ndarray, starts: np.ndarray, d: np.ndarray, dist: np.ndarray
     ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """Feasibility of parents -> point for a point without children; also heading and room."""
-        d = point - self.pos[parents]
-        dist = np.hypot(d[:, 0], d[:, 1])
+        """Feasibility of parents -> point for a point without children; also heading and room.
+        starts = pos[parents], d = point - starts and dist = |d|, which BestParent has computed."""
         heading = np.arctan2(d[:, 0], d[:, 1])
         wheel_over = wheel_over_distance(self.radius_turn, wrap_angle(heading - self.heading_in[parents]))
         ok = (self.room[parents] >= wheel_over) & (dist >= wheel_over) & (dist > 0.0)
         if ok.any():
             sel = np.flatnonzero(ok)
-            starts = self.pos[parents[sel]]
-            ends = _rows(point, len(starts))
             t0 = self.length[parents[sel]] / self.speed
-            ok[sel] = self.feasibility.edges(starts, ends, t0, t0 + dist[sel] / self.speed)
+            ok[sel] = self.feasibility.edges(
+                starts[sel], _rows(point, len(sel)), t0, t0 + dist[sel] / self.speed
+            )
         return ok, heading, dist - wheel_over
 
     def _subtree(self, root: int) -> list[int]:
@@ -269,14 +271,17 @@ class RRTStar:
             stack.extend(self.children[j])
         return out
 
-    def _try_rewire(self, new: int, j: int, edge_cost: float, heading: float, room: float) -> bool:
+    def _try_rewire(
+        self, new: int, j: int, edge_cost: float, heading: float, room: float, dist: float
+    ) -> bool:
+        """Make `new` the parent of j over an edge of this cost, course and length, if j's subtree allows."""
         kids = self.children[j]
         if kids:
             kid_turn = wheel_over_distance(self.radius_turn, wrap_angle(self.heading_in[kids] - heading))
             if room < kid_turn.max():
                 return False
         sub = self._subtree(j)
-        new_length = self.length[new] + float(np.hypot(*(self.pos[j] - self.pos[new])))
+        new_length = self.length[new] + dist
         shift = new_length - self.length[j]
         if sub and self.feasibility.time_dependent:
             sub_idx = np.array(sub)
@@ -312,21 +317,23 @@ class RRTStar:
             ends = self.pos[cand[sel]]
             ok[sel] = self.feasibility.edges(_rows(p, len(ends)), ends, t0, t0 + dist[sel] / self.speed)
         for k in np.flatnonzero(ok):
-            self._try_rewire(
-                new, int(cand[k]), float(edge[k]), float(heading[k]), float(dist[k] - wheel_over[k])
-            )
+            room = float(dist[k] - wheel_over[k])
+            self._try_rewire(new, int(cand[k]), float(edge[k]), float(heading[k]), room, float(dist[k]))
 
     def _insert_best(self, point: np.ndarray, candidates: np.ndarray) -> tuple[int, np.ndarray | None]:
         """BestParent + InsertNode: the cheapest feasible parent among the candidates (-1 if none),
         and the edge costs from all candidates (None when pruned before they were computed)."""
+        starts = self.pos[candidates]
+        d = point - starts
+        dist = np.hypot(d[:, 0], d[:, 1])
+        base = self.node_cost[candidates]
         if math.isfinite(self.best_cost):  # informed pruning, on the lower bound before exact costs
-            reach = self.cost.lower_bound(np.hypot(*(self.pos[candidates] - point).T))
             to_goal = self.cost.lower_bound(float(np.hypot(*(self.goal - point))))
-            if (self.node_cost[candidates] + reach).min() + to_goal >= self.best_cost:
+            if (base + self.cost.lower_bound(dist)).min() + to_goal >= self.best_cost:
                 return -1, None  # no better path can pass here
-        edge = self.cost.edge_costs(self.pos[candidates], _rows(point, len(candidates)))
-        total = self.node_cost[candidates] + edge
-        ok, heading, room = self._edges_from(candidates, point)
+        edge = self.cost.edge_costs(starts, _rows(point, len(candidates)))
+        total = base + edge
+        ok, heading, room = self._edges_from(candidates, point, starts, d, dist)
         if not ok.any():
             return -1, edge
         k = int(np.flatnonzero(ok)[total[ok].argmin()])
@@ -345,7 +352,7 @@ class RRTStar:
         if to_goal <= 1e-9 and self.goal_index >= 0:
             return -1
         near = self._near(new_point, self._radius())  # the grid never holds the goal node
-        candidates = near if nearest in near else np.append(near, nearest)
+        candidates = near if nearest in near.tolist() else np.append(near, nearest)  # list: no ufunc call
         new, edge = self._insert_best(new_point, candidates)
         if new < 0:
             return -1
