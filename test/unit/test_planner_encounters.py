@@ -115,3 +115,26 @@ def test_verifier_flags_domain_entries_and_wrong_passing_sides(wide):
     ahead = np.array([[2000.0, 300.0], [1900.0, 5000.0], goal])
     violations = verify_points(ahead, own_ship(east=2000.0, speed_kn=20.0), goal, wide.geometry, [crossing])
     assert any(v.kind == "colregs" and "astern" in v.message for v in violations)
+
+
+def test_plans_keep_the_domain_margin_beyond_the_comfort_zone(wide):
+    from garrt_planner.feasibility import Feasibility
+    from garrt_planner.planner import DEFAULT_DOMAIN_MARGIN_M
+
+    prob = problem(
+        wide,
+        own_ship(east=2000.0),
+        (2000.0, 11500.0),
+        [target(2000.0, 8000.0, 180.0, 10.0)],
+        plan_without_risk=False,
+    )
+    result = plan(prob, params(iterations=3000))
+    assert result.status == Status.SUCCESS
+    margined = Feasibility(
+        prob.area, prob.own_ship, prob.targets, domain_margin_m=DEFAULT_DOMAIN_MARGIN_M - 1e-6
+    )
+    assert margined.path(result.points)
+    # Starting inside the margin band (but outside the comfort zone) still plans, without the margin.
+    beside = target(2000.0 + 1.6 * 150.0 + 20.0, 300.0, 0.0, 10.0)  # 20 m outside its 3.2L-wide zone
+    near = plan(problem(wide, own_ship(east=2000.0), (2000.0, 11500.0), [beside]), params(iterations=3000))
+    assert near.status == Status.SUCCESS, near.message

@@ -82,3 +82,25 @@ def test_density_grid_is_shifted_into_the_chart_frame():
     )
     assert (shifted.origin_lat, shifted.origin_lon) == (55.01, 10.0)
     assert in_frame(grid, LocalFrame(55.0, 10.0)) is grid
+
+
+def test_a_give_way_encounter_is_held_until_the_target_is_past():
+    from garrt_planner.colregs import Encounter, held_encounters
+
+    target = Vessel(0.0, 4000.0, math.pi, 5.0, 150.0, 11)
+    own = OwnShip(0.0, 0.0, 0.0, 6.0, 150.0, 0, 8.0, 300.0)
+    first = assess(own, [target])
+    assert first[0].encounter == Encounter.HEAD_ON
+    held = held_encounters({}, first)
+    assert held == {11: Encounter.HEAD_ON}
+    # Altered 35 degrees to starboard: afresh the target is no longer head-on ...
+    evading = OwnShip(0.0, 0.0, math.radians(35.0), 6.0, 150.0, 0, 8.0, 300.0)
+    assert assess(evading, [target])[0].encounter != Encounter.HEAD_ON
+    # ... but the obligation stands until the target is past.
+    still = assess(evading, [target], held=held)
+    assert still[0].encounter == Encounter.HEAD_ON and still[0].at_risk
+    assert held_encounters(held, still) == held
+    past = Vessel(300.0, -500.0, math.pi, 5.0, 150.0, 11)
+    after = assess(evading, [past], held=held)
+    assert after[0].encounter != Encounter.HEAD_ON and held_encounters(held, after) == {}
+    assert held_encounters(held, []) == {}  # a vanished track is forgotten

@@ -133,3 +133,16 @@ def test_plan_with_a_density_from_simulated_traffic(tmp_path):
     assert "w1 has no effect" not in doc["message"]
     assert doc["cost"] > doc["length_m"]  # the density term counts (w1 = w2 = 1)
     assert main(["verify", str(scenario), str(out)]) == 0
+
+
+def test_targets_may_sail_a_route(tmp_path):
+    text = (REPO / "config" / "synthetic_head_on.yaml").read_text()
+    route = "\n    route: [{lat: 55.50, lon: 10.51}, {lat: 55.49, lon: 10.47}]"
+    with_route = tmp_path / "route.yaml"
+    with_route.write_text(text.replace("length_m: 100}", "length_m: 100,\n" + route.strip() + "}", 1))
+    scenario = load_scenario(with_route)
+    assert scenario.targets[0].route == ((55.50, 10.51), (55.49, 10.47))
+    bad = tmp_path / "bad.yaml"
+    bad.write_text(with_route.read_text().replace("{lat: 55.49, lon: 10.47}", "{lat: 95.0, lon: 10.47}"))
+    with pytest.raises(InputError, match=r"route\[1\]"):
+        load_scenario(bad)

@@ -22,6 +22,7 @@ ship moves on a straight line along each edge:
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass
 from enum import IntEnum
 
@@ -93,15 +94,39 @@ def classify(own: Vessel, target: Vessel, params: ColregsParameters = ColregsPar
 
 
 def assess(
-    own: Vessel, targets: list[Vessel], params: ColregsParameters = ColregsParameters()
+    own: Vessel,
+    targets: list[Vessel],
+    params: ColregsParameters = ColregsParameters(),
+    held: Mapping[int, Encounter] | None = None,
 ) -> list[Assessment]:
-    """CPA/TCPA, risk and encounter type of every target."""
+    """CPA/TCPA, risk and encounter type of every target.
+
+    `held`: give-way encounters found earlier, by MMSI. Such a target keeps its encounter until it
+    is past the closest point (TCPA < 0), whatever the own ship's evasive course makes of it now:
+    the give-way vessel keeps out of the way "until the other vessel is finally past and clear"
+    (rule 8(d)). Without this, altering to starboard in a head-on makes the target look like a
+    crossing from port, and standing on would steer the own ship back towards it.
+    """
+    held = held or {}
     out = []
     for target in targets:
         dcpa, tcpa = cpa_tcpa(own, target)
+        if target.mmsi in held and tcpa >= 0.0:
+            out.append(Assessment(target, held[target.mmsi], dcpa, tcpa, True))
+            continue
         at_risk = 0.0 <= tcpa <= params.tcpa_max_s and dcpa <= params.dcpa_max_m
         encounter = classify(own, target, params) if at_risk else Encounter.NONE
         out.append(Assessment(target, encounter, dcpa, tcpa, at_risk))
+    return out
+
+
+def held_encounters(held: Mapping[int, Encounter], assessments: list[Assessment]) -> dict[int, Encounter]:
+    """The give-way encounters to hold after this assessment: new ones added, passed ones (TCPA < 0)
+    and vanished targets dropped."""
+    out = {}
+    for a in assessments:
+        if a.encounter in GIVE_WAY and a.tcpa_s >= 0.0:
+            out[a.target.mmsi] = held.get(a.target.mmsi, a.encounter)
     return out
 
 

@@ -52,10 +52,11 @@ class Feasibility:
     own_ship: OwnShip
     targets: list[Vessel] = field(default_factory=list)  # every target's domain is kept clear
     side_rules: list[SideRule] = field(default_factory=list)  # passing sides of give-way targets
+    domain_margin_m: float = 0.0  # added to both semi-axes of every comfort zone
 
     def __post_init__(self) -> None:
         self.target_set = TargetSet(self.targets)
-        self.semi_axes = semi_axes_of(self.target_set)
+        self.semi_axes = semi_axes_of(self.target_set) + self.domain_margin_m
         self.time_dependent = bool(self.targets)
 
     def in_water(self, starts: np.ndarray, ends: np.ndarray) -> np.ndarray:

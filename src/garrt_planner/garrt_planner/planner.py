@@ -38,6 +38,7 @@ class Status(IntEnum):
 
 
 SAMPLERS = ("triangulation", "rejection")
+DEFAULT_DOMAIN_MARGIN_M = 50.0
 
 
 @dataclass(frozen=True)
@@ -48,6 +49,9 @@ class PlannerParameters:
     colregs: ColregsParameters = ColregsParameters()
     sampler: str = "triangulation"  # or "rejection", the paper's baseline
     shortcut: bool = True  # line-of-sight shortening of the tree path
+    # A track controller rounds each turn inside its corner and lags on a new leg (tens of metres
+    # for turning radii of a few hundred metres): plans keep this much more than the comfort zone.
+    domain_margin_m: float = DEFAULT_DOMAIN_MARGIN_M
 
 
 @dataclass
@@ -59,6 +63,7 @@ class PlanningProblem:
     density: DensityField | None = None
     nominal_route: list[tuple[float, float]] | None = None  # (east, north) points, used for NO_RISK/STAND_ON
     plan_without_risk: bool = False  # search a route even when no target is at risk
+    held_encounters: dict[int, Encounter] = field(default_factory=dict)  # by MMSI: see colregs.assess
 
 
 @dataclass
@@ -141,7 +146,7 @@ def _plan(problem: PlanningProblem, params: PlannerParameters) -> PlanResult:
         return PlanResult(Status.INVALID_INPUT, problem_error)
     cost = PathCost(params.w1, params.w2, problem.density)
     own, area = problem.own_ship, problem.area
-    assessments = assess(own, problem.targets, params.colregs)
+    assessments = assess(own, problem.targets, params.colregs, problem.held_encounters)
     result = PlanResult(Status.SUCCESS, "", assessments, density_used=cost.uses_density)
     if not area.contains(own.east, own.north):
         result.status, result.message = (
@@ -158,6 +163,9 @@ def _plan(problem: PlanningProblem, params: PlannerParameters) -> PlanResult:
     feasibility = Feasibility(area, own, list(problem.targets), side_rules(assessments))
     start_body = feasibility.target_set.body_points(np.array([[own.east, own.north]]), np.zeros(1))
     inside = np.flatnonzero(points_in_domains(start_body, feasibility.semi_axes)[:, 0])
+    margined = Feasibility(area, own, list(problem.targets), feasibility.side_rules, params.domain_margin_m)
+    if not points_in_domains(start_body, margined.semi_axes).any():
+        feasibility = margined  # else the own ship is already within the margin: plan without it
     # No search can start inside a domain, and standing on inside an at-risk target's is no answer.
     blocking = [i for i in inside if give_way or problem.plan_without_risk or assessments[i].at_risk]
     if blocking:

@@ -16,6 +16,7 @@ RViz markers on `planner/markers`, health on /diagnostics. `plan_path` answers w
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import sys
 import threading
@@ -38,7 +39,7 @@ from garrt_msgs.msg import AisReport, VesselState, VesselStateArray, WaypointSeq
 from garrt_msgs.msg import DensityGrid as DensityGridMsg
 from garrt_msgs.msg import NavigableArea as NavigableAreaMsg
 from garrt_msgs.srv import GetDensityGrid, PlanPath
-from garrt_planner.colregs import GIVE_WAY, ColregsParameters, assess
+from garrt_planner.colregs import GIVE_WAY, ColregsParameters, Encounter, assess, held_encounters
 from garrt_planner.density_frame import in_frame
 from garrt_planner.density_message import from_message as grid_from_message
 from garrt_planner.kinematics import OwnShip, Vessel
@@ -49,7 +50,14 @@ from garrt_planner.plan_message import (
     vessel_from_message,
     waypoint_sequence,
 )
-from garrt_planner.planner import PlannerParameters, PlanningProblem, PlanResult, Status, plan
+from garrt_planner.planner import (
+    DEFAULT_DOMAIN_MARGIN_M,
+    PlannerParameters,
+    PlanningProblem,
+    PlanResult,
+    Status,
+    plan,
+)
 from garrt_planner.replan_policy import ReplanParameters, ReplanPolicy, remaining_path_clear
 from garrt_planner.route_goal import goal_on_route
 from garrt_planner.rrt_star import SearchParameters
@@ -92,6 +100,13 @@ PARAMETERS = [
         maximum=60.0,
     ),
     ParameterSpec("max_iterations", 20000, "RRT* iteration cap per plan"),
+    ParameterSpec(
+        "domain_margin_m",
+        DEFAULT_DOMAIN_MARGIN_M,
+        "kept clear beyond each target's 8L x 3.2L comfort zone, for track-keeping error, m",
+        minimum=0.0,
+        maximum=5000.0,
+    ),
     ParameterSpec("step_m", 300.0, "RRT* extension step, m", minimum=1.0, maximum=100000.0),
     ParameterSpec("seed", 1, "random seed of the search (same inputs and seed: same plan)"),
     ParameterSpec("sampler", "triangulation", "triangulation (the paper's) or rejection (the baseline)"),
@@ -182,6 +197,7 @@ class PlannerNode(Node):
         self._worker = ThreadPoolExecutor(max_workers=1, thread_name_prefix="planning")
         self._density_request = None
         self._failed_attempts = 0  # NO_PATH plans in a row for the current encounter
+        self._held: dict[int, Encounter] = {}  # give-way encounters by MMSI until the target is past
 
         self._waypoints = self.create_publisher(WaypointSequence, "waypoints", LATCHED)
         self._markers = self.create_publisher(MarkerArray, "planner/markers", LATCHED)
@@ -226,7 +242,12 @@ class PlannerNode(Node):
             tcpa_max_s=values["tcpa_max_s"],
         )
         return PlannerParameters(
-            w1=values["w1"], w2=values["w2"], search=search, colregs=colregs, sampler=values["sampler"]
+            domain_margin_m=values["domain_margin_m"],
+            w1=values["w1"],
+            w2=values["w2"],
+            search=search,
+            colregs=colregs,
+            sampler=values["sampler"],
         )
 
     def _now_s(self) -> float:
@@ -378,7 +399,9 @@ class PlannerNode(Node):
             return
         own = self._own_ship(own_msg, values)
         params = self._planner_parameters(values)
-        assessments = assess(own, targets, params.colregs)
+        with self._lock:
+            assessments = assess(own, targets, params.colregs, self._held)
+            self._held = held_encounters(self._held, assessments)
         give_way = sorted((a for a in assessments if a.encounter in GIVE_WAY), key=lambda a: a.tcpa_s)
         if give_way:
             reason = self._policy.reason(now, [a.target for a in give_way])
@@ -430,14 +453,19 @@ class PlannerNode(Node):
             return
         with self._lock:
             density = self._density_for(own.draught)
+        route = self._route(area)
         problem = PlanningProblem(
             area,
             own,
             (float(goal[0]), float(goal[1])),
             targets,
             density,
-            nominal_route=None if self._route(area) is None else self._route(area).tolist(),
+            nominal_route=None if route is None else route.tolist(),
+            held_encounters=dict(self._held),
         )
+        # Same inputs and seed give the same plan; a retry after NO_PATH draws other samples.
+        search = dataclasses.replace(params.search, seed=params.search.seed + self._failed_attempts)
+        params = dataclasses.replace(params, search=search)
         self._job_deadline = time.monotonic() + values["time_budget_s"] + values["deadline_margin_s"]
         self._timeout_reported = False
         self.get_logger().info(f"planning: {reason}")

@@ -46,6 +46,7 @@ _TARGET = {
     "course_deg": ("number", True),
     "speed_kn": ("number", True),
     "length_m": ("number", True),
+    "route": ("points", False),  # the target sails through these {lat, lon} instead of holding course
 }
 _POINT = {"lat": ("number", True), "lon": ("number", True)}
 _SCHEMA: dict[str, dict[str, tuple[str, bool]]] = {
@@ -101,6 +102,7 @@ class GeoVessel:
     mmsi: int = 0
     draught_m: float = 0.0
     turning_radius_m: float = 0.0
+    route: tuple[tuple[float, float], ...] = ()  # (lat, lon) waypoints of a target, deg
 
     def in_frame(self, frame: LocalFrame) -> tuple[float, float, float, float]:
         """(east, north, course rad, speed m/s) in a local frame."""
@@ -161,6 +163,10 @@ def _value(kind: str, value: Any, where: str, file: Path) -> Any:
         if not isinstance(value, list) or not value or not all(isinstance(v, str) for v in value):
             raise InputError(f"{file}: '{where}' must be a non-empty list of file paths, got {value!r}")
         return [(file.parent / v).resolve() if not Path(v).is_absolute() else Path(v) for v in value]
+    if kind == "points":
+        if not isinstance(value, list) or not value:
+            raise InputError(f"{file}: '{where}' must be a non-empty list of {{lat, lon}}, got {value!r}")
+        return tuple(_point(p, f"{where}[{i}]", file) for i, p in enumerate(value))
     if kind in ("box", "range"):
         size = 4 if kind == "box" else 2
         if not isinstance(value, list) or len(value) != size:
