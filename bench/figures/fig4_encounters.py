@@ -16,7 +16,7 @@ from figure_inputs import FIGURES_DIR, SCENARIOS, checked_png, chesapeake_traffi
 
 from garrt_planner.plan_cli import plan_json
 from garrt_planner.plan_plot import plot_plan
-from garrt_planner.planner import PlannerParameters, plan
+from garrt_planner.planner import plan
 from garrt_planner.scenario import (
     DENSITY_DEFAULTS,
     build_problem,
@@ -72,7 +72,7 @@ def encounter(name: str, scenario_path: Path, traffic: Path, out_dir: Path) -> d
     params = dataclasses.replace(scenario_params, search=search)
     weighted = plan(problem, params)
     in_scenario_budget = plan(problem, scenario_params)
-    shortest = plan(problem, PlannerParameters(w1=0.0, w2=params.w2, search=params.search))
+    shortest = plan(problem, dataclasses.replace(params, w1=0.0))
     title = (f"{scenario.name}: w1 = {params.w1:g} (solid) vs w1 = 0 (dashed)\n"
              f"F: generated traffic, D >= {scenario.own_ship.draught_m:g} m; {ITERATIONS:,} iterations per plan")  # fmt: skip
     path = checked_png(plot_plan(out_dir / f"fig4_{name}.png", problem, weighted, shortest, title))
