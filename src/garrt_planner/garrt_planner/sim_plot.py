@@ -78,10 +78,11 @@ def plot_simulation(path: Path, record: SimRecord, setup: SimSetup, chart: Chart
             ax.fill(ring[:, 0], ring[:, 1], color=colour, alpha=0.3)
             ax.plot(*passed.own_at_domain, "o", color=colour, ms=4)
             label += (
-                f": CPA {passed.min_distance_m:.0f} m at {passed.t_cpa_s:.0f} s; domain drawn at {passed.t_domain_s:.0f} s, "
-                f"nearest to it (scaled distance {passed.domain_ratio_min:.2f}, < 1 inside)"
+                f" (start: diamond): CPA {passed.min_distance_m:.0f} m at {passed.t_cpa_s:.0f} s;\n"
+                f"domain at {passed.t_domain_s:.0f} s, nearest to it: scaled distance "
+                f"{passed.domain_ratio_min:.2f} (< 1 inside)"
             )
-        ax.plot(track[0, 2], track[0, 1], "D", color=colour, ms=6, label=label + " (start: diamond)")
+        ax.plot(track[0, 2], track[0, 1], "D", color=colour, ms=6, label=label)
     if len(record.own):
         ax.plot(record.own[:, 2], record.own[:, 1], "-", color="k", lw=1.6, label="own track")
         ax.plot(record.own[0, 2], record.own[0, 1], "s", color="C0", ms=8, label="own ship start")
@@ -96,8 +97,7 @@ def plot_simulation(path: Path, record: SimRecord, setup: SimSetup, chart: Chart
         + (f", min depth under keel {keel:.1f} m" if keel is not None else ""),
         fontsize=10,
     )
-    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.12), ncol=3, fontsize=7, frameon=False)
-    fig.tight_layout()
-    fig.savefig(path, dpi=130)
+    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.1), ncol=2, fontsize=7, frameon=False)
+    fig.savefig(path, dpi=130, bbox_inches="tight")  # the legend below the axes stays in the picture
     plt.close(fig)
     return path
