@@ -4,6 +4,7 @@
 SHELL := /bin/bash
 VENV_STAMP := .venv/.garrt-installed
 BUILD_STAMP := install/.garrt-built
+BENCH_STAMP := .venv/.garrt-bench-installed
 REQUIREMENTS := requirements/ros-jazzy.txt requirements/python.txt requirements/constraints.txt
 SOURCES := $(shell find src cmake -type f -not -name '*.pyc' -not -path '*/__pycache__/*' 2>/dev/null) \
            $(wildcard config/*.yaml)
@@ -33,7 +34,11 @@ test: setup lint
 demo: setup
 	./garrt sim config/demo.yaml --report out/demo
 
-bench: setup
+$(BENCH_STAMP): requirements/bench.txt $(VENV_STAMP)
+	@.venv/bin/python -m pip install --quiet --disable-pip-version-check -c requirements/constraints.txt \
+	  -r requirements/bench.txt && touch $@
+
+bench: setup $(BENCH_STAMP)
 	@source scripts/env.sh && python bench/run_all.py
 
 # Long fuzzing of the readers and the nodes (GARRT_LONG_FUZZ=1); results in bench/results/fuzz.json.
