@@ -112,3 +112,27 @@ def test_target_on_top_of_own_ship_gives_no_path(area):
     prob = problem(area, own_ship(), (1000.0, 11500.0), [target(1000.0, 350.0, 180.0, 8.0)])
     result = plan(prob, params(iterations=200))
     assert result.status == Status.NO_PATH and "comfort zone" in result.message
+
+
+def test_nearest_and_near_queries_match_a_brute_force_scan(area):
+    """NearestNode and Near (grid rings, and Near reusing NearestNode's block) against full scans."""
+    from garrt_planner.feasibility import Feasibility
+    from garrt_planner.rrt_star import RRTStar, SearchParameters
+
+    own = own_ship(turning_radius=0.0)
+    search = RRTStar(Feasibility(area, own), PathCost(1.0, 1.0, lane_density(area, 1000.0)),
+                     area.triangulation_sampler(), (1000.0, 11500.0),
+                     SearchParameters(time_budget_s=None, max_iterations=2500, seed=3))  # fmt: skip
+    search.run()
+    assert search.n > 600  # well past the brute-force size, so the grid answers
+    in_grid = np.array(sorted(i for cell in search.grid.cells.values() for i in cell))
+    rng = np.random.default_rng(5)
+    for p in np.column_stack([rng.uniform(0.0, 2000.0, 300), rng.uniform(0.0, 12000.0, 300)]):
+        d2 = ((search.pos[: search.n] - p) ** 2).sum(axis=1)
+        if search.goal_index >= 0:
+            d2[search.goal_index] = np.inf
+        assert d2[search._nearest(p)] == d2.min()
+        radius = search._radius()
+        expected = in_grid[d2[in_grid] <= radius * radius]
+        np.testing.assert_array_equal(np.sort(search._near(p, radius)), expected)  # the reused block
+        np.testing.assert_array_equal(np.sort(search._near(p.copy(), radius)), expected)  # a new walk
