@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import shapely
 
@@ -9,6 +11,8 @@ from garrt_enc.local_frame import LocalFrame
 from garrt_enc.navigable_area import NavigableArea
 from garrt_enc.triangulation import polygons_of
 from garrt_msgs.msg import NavigableArea as NavigableAreaMsg
+
+MAX_COORDINATE_M = 1.0e7  # a local tangent frame means nothing this far out: such an area is garbage
 
 
 def to_message(area: NavigableArea, stamp=None) -> NavigableAreaMsg:
@@ -48,6 +52,22 @@ def from_message(msg: NavigableAreaMsg) -> NavigableArea:
         raise ValueError("NavigableArea triangulation: array lengths do not match")
     if not (np.isfinite(east).all() and np.isfinite(north).all()):
         raise ValueError("NavigableArea rings hold NaN or infinite coordinates")
+    vertices_en = np.concatenate(
+        [east, north, np.asarray(msg.vertex_east, float), np.asarray(msg.vertex_north, float)]
+    )
+    if not (np.isfinite(vertices_en).all() and (np.abs(vertices_en) <= MAX_COORDINATE_M).all()):
+        raise ValueError(
+            f"NavigableArea coordinates must be finite and within {MAX_COORDINATE_M:g} m of the origin"
+        )
+    if not (
+        math.isfinite(msg.draught)
+        and msg.draught >= 0
+        and math.isfinite(msg.clearance)
+        and msg.clearance >= 0
+    ):
+        raise ValueError(
+            f"NavigableArea draught {msg.draught} and clearance {msg.clearance} must be finite and >= 0"
+        )
     if np.any(lengths < 3) or (len(lengths) and msg.ring_is_hole[0]):
         raise ValueError("NavigableArea rings: a ring has fewer than 3 points or a hole comes first")
     points = np.column_stack([east, north])
