@@ -129,6 +129,7 @@ class RRTStar:
         self.grid = _GridIndex(params.step_m)
         self._block: tuple = (None, -1, None, None)  # (point, nodes, indices, squared distances)
         self._add(self.start, -1, 0.0, own.course, math.inf)
+        self.grid.insert(0, self.start[0], self.start[1])  # the root is a candidate parent like any node
         self.best_cost = math.inf
         self._batch: np.ndarray = np.zeros((0, 2))
         self._goal_draws: np.ndarray = np.zeros(0, dtype=bool)
