@@ -20,7 +20,9 @@ import shutil
 import time
 from pathlib import Path
 
+from garrt_enc.chart_reader import ChartData
 from garrt_enc.errors import InputError
+from garrt_enc.local_frame import LocalFrame
 from garrt_planner.scenario import Scenario, chart_paths, load_scenario
 from garrt_planner.sim_report import REPORT_FILES
 
@@ -67,7 +69,7 @@ def _is_sim_report(path: Path) -> bool:
         return False
 
 
-def generate_history(chart, scenario: Scenario, frame, out: Path) -> Path:
+def generate_history(chart: ChartData, scenario: Scenario, frame: LocalFrame, out: Path) -> Path:
     """Historical AIS traffic of the chart (all draught classes) written as NMEA to `out`."""
     from garrt_ais_sim.historical_traffic import TrafficParams, generate_traffic, write_nmea
     from garrt_ais_sim.traffic_cli import DEFAULT_DRAUGHT_CLASSES_M
