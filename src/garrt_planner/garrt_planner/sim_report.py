@@ -30,6 +30,9 @@ from garrt_planner.sim_setup import SimSetup
 from garrt_planner.target_domain import domain_semi_axes
 
 RISK_SAMPLE_PERIOD_S = 1.0  # the encounter is assessed at this spacing of the own track
+# A target's first recorded state can come a reporting period after the own ship's first one (the
+# planner may have heard of it sooner): before its track begins it is dead-reckoned back this far.
+RISK_BACKFILL_S = 30.0
 REPORT_FILES = ("report.json", "report.png", "track.csv", "targets.csv")
 
 
@@ -159,8 +162,10 @@ def first_risk(own: np.ndarray, targets: dict[int, np.ndarray], setup: SimSetup)
         ship = OwnShip(east, north, course, speed, spec.length_m, 0, spec.draught_m, spec.turning_radius_m)
         vessels = []
         for mmsi, track in tracks.items():
-            if track[0, 0] <= t <= track[-1, 0]:
-                n, e, c, v, length = target_states_at(track, np.array([t]))[0]
+            if track[0, 0] - RISK_BACKFILL_S <= t <= track[-1, 0]:
+                n, e, c, v, length = target_states_at(track, np.array([max(t, track[0, 0])]))[0]
+                back = max(track[0, 0] - t, 0.0)
+                n, e = n - v * math.cos(c) * back, e - v * math.sin(c) * back
                 vessels.append(Vessel(e, n, c, v, length, mmsi))
         for a in assess(ship, vessels):
             if a.at_risk and a.encounter in GIVE_WAY:
