@@ -1,5 +1,5 @@
 """Long fuzzing (`make fuzz`): the fuzz tests of test/unit and test/integration with GARRT_LONG_FUZZ=1,
-which multiplies their examples (readers x10, node message batches x20). Prints one summary line per
+which multiplies their examples (readers x10, node batches and requests x5). Prints one summary line per
 file and writes bench/results/fuzz.json (files, outcome, seconds)."""
 
 from __future__ import annotations

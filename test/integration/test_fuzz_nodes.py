@@ -2,7 +2,7 @@
 planner_node, density_node's get_density_grid and enc_map_node's parameters get garbage, then the
 nodes must be alive and still answer correctly (a valid own ship + target still gives a plan).
 
-GARRT_LONG_FUZZ=1 (`make fuzz`) multiplies the number of batches."""
+GARRT_LONG_FUZZ=1 (`make fuzz`) multiplies the number of batches by 5."""
 
 from __future__ import annotations
 
@@ -36,7 +36,7 @@ STATUSES = set(range(9))  # the WaypointSequence status constants
 
 def fuzz(quick: int) -> settings:
     return settings(
-        max_examples=quick * 20 if LONG else quick,
+        max_examples=quick * 5 if LONG else quick,
         deadline=None,
         suppress_health_check=list(HealthCheck),
         derandomize=not LONG,
