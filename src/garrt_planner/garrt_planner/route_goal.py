@@ -58,10 +58,10 @@ def goal_on_route(
         return None
     s = min(project_onto_route(route, np.asarray(own_position, float)) + ahead_m, total)
     step = max(GOAL_SEARCH_STEP_M, (total - s) / MAX_GOAL_CANDIDATES)
-    while s <= total:
-        point = point_at(route, s)
+    count = min(int((total - s) // step), MAX_GOAL_CANDIDATES) + 1
+    for along in s + step * np.arange(count):  # a counted loop: s += step stalls where step < ulp(s)
+        point = point_at(route, along)
         if contains(point[0], point[1]):
             return point
-        s += step
     end = route[-1]
     return end if contains(end[0], end[1]) else None
