@@ -77,3 +77,24 @@ def test_a_report_directory_with_other_files_is_refused(tmp_path):
     assert (out / "notes.txt").read_text() == "keep me" and sorted(p.name for p in out.iterdir()) == [
         "notes.txt"
     ]
+
+
+@pytest.mark.parametrize("name", ["chesapeake_head_on", "chesapeake_overtaking", "chesapeake_crossing"])
+def test_chesapeake_encounters_in_closed_loop(name, tmp_path):
+    """The paper's two scenarios and a crossing on the real chart: the own ship reaches its goal,
+    never in water shallower than draught + clearance, never inside the target's comfort zone."""
+    from data_paths import shared_data
+
+    shared_data("enc/US4MD81M/US4MD81M.000")
+    out = tmp_path / name
+    run = _sim(f"config/{name}.yaml", out, rate=20.0, timeout_s=400)
+    assert run.returncode == 0, run.stderr[-3000:]
+    report = json.loads((out / "report.json").read_text())
+    assert report["reached_goal"], report["stop_reason"]
+    depth = report["depth"]
+    assert depth["ok"] and depth["points_shallower_than_required"] == depth["points_on_land"] == 0
+    assert depth["min_depth_under_keel_m"] >= depth["required_under_keel_m"]
+    (target,) = report["targets"]
+    assert not target["entered_domain"] and target["domain_ratio_min"] > 1.0, target
+    assert report["plans_by_status"].get("SUCCESS", 0) >= 1
+    assert all(code == 0 for code in report["exit_codes"].values()), report["exit_codes"]
