@@ -52,9 +52,13 @@ class NodeProcess:
     ) -> None:
         self.name = name
         self.log_path = log_dir / f"{name}.log"
+        for k in range(2, 100):  # a second process of the same node keeps its own log
+            if not self.log_path.exists():
+                break
+            self.log_path = log_dir / f"{name}-{k}.log"
         command = [*program, "--ros-args"]
         if parameters:
-            param_file = log_dir / f"{name}.params.yaml"
+            param_file = self.log_path.with_suffix(".params.yaml")
             param_file.write_text(yaml.safe_dump({"/**": {"ros__parameters": parameters}}))
             command += ["--params-file", str(param_file)]
         for source, target in (remappings or {}).items():
