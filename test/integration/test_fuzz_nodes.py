@@ -212,18 +212,22 @@ def test_planner_node_survives_message_fuzzing(launch, probe):
     publishers["route"].publish(_route_message(area, scenario))  # a fuzzed route may have been taken
     # Fuzzed targets that looked real are tracks now: let them go stale; plan with the full budget.
     changed = set_parameters(
-        probe, "planner_node", track_timeout_s=1.0, time_budget_s=1.0, max_iterations=20000
+        probe, "planner_node", track_timeout_s=3.0, time_budget_s=1.0, max_iterations=20000
     )
     assert all(r.successful for r in changed)
     after = traffic.now_ns()
+    mmsi = scenario.targets[0].mmsi  # the first plans may still see fuzzed tracks until they go stale
+
+    def gives_way(p: WaypointSequence) -> bool:  # the target sailed on meanwhile: its class may change
+        return success(p) and p.target_mmsi == mmsi
+
     try:
-        plan = traffic.until(success, after_ns=after)
+        plan = traffic.until(gives_way, after_ns=after)
     except TimeoutError:
         seen = [(p.status, p.message) for p in traffic.plans[-5:]]
         raise AssertionError(
             f"no plan after the fuzzing; last plans {seen}\n{planner.output()[-3000:]}"
         ) from None
-    assert plan.encounter == WaypointSequence.HEAD_ON
     request = PlanPath.Request(own_ship=traffic.own, targets=traffic.targets, goal=Waypoint(
         east=plan.waypoints[-1].east, north=plan.waypoints[-1].north))  # fmt: skip
     assert probe.call(PlanPath, "plan_path", request, timeout_s=30).plan.status == WaypointSequence.SUCCESS
