@@ -4,6 +4,7 @@ malformed messages leave the node up."""
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from pathlib import Path
 
@@ -191,20 +192,29 @@ def test_new_draught_gives_a_new_area_and_a_new_plan(launch, probe):
     _start(launch, probe, scenario)
     first = probe.wait_for_message(NavigableArea, "navigable_area", timeout_s=60)
     _run_until_plan(probe, scenario, first, lambda p: p.status == WaypointSequence.SUCCESS)
+
+    def after(stamp: int):
+        return lambda p: p.header.stamp.sec * 10**9 + p.header.stamp.nanosec > stamp
+
+    # A chart for a shallower ship is no chart for this one: no plan through water too shallow for it.
     stamp = probe.node.get_clock().now().nanoseconds
     assert set_parameters(probe, "enc_map_node", draught_m=6.0)[0].successful
     second = probe.wait_for_message(
         NavigableArea, "navigable_area", timeout_s=60, accept=lambda m: m.draught == 6.0
     )
     assert second.area > first.area
+    refused = _run_until_plan(
+        probe, scenario, second, lambda p: after(stamp)(p) and p.status != WaypointSequence.SUCCESS
+    )
+    assert refused.status == WaypointSequence.NO_CHART and not refused.waypoints and "6 m" in refused.message
+
+    # The own ship's draught set to match: a new plan in the larger area.
+    stamp = probe.node.get_clock().now().nanoseconds
+    assert set_parameters(probe, "planner_node", own_draught_m=6.0)[0].successful
+    # (the own ship's state message carries its draught too)
+    scenario = dataclasses.replace(scenario, own_ship=dataclasses.replace(scenario.own_ship, draught_m=6.0))
     plan = _run_until_plan(
-        probe,
-        scenario,
-        second,
-        lambda p: (
-            p.status == WaypointSequence.SUCCESS
-            and p.header.stamp.sec * 10**9 + p.header.stamp.nanosec > stamp
-        ),
+        probe, scenario, second, lambda p: after(stamp)(p) and p.status == WaypointSequence.SUCCESS
     )
     _verify(plan, scenario, second, from_message)
 

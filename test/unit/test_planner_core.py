@@ -103,7 +103,7 @@ def test_unreachable_goal_gives_no_path():
     from garrt_enc.navigable_area import NavigableArea
 
     ponds = shapely.union_all([shapely.box(0, 0, 2000, 5000), shapely.box(0, 6000, 2000, 11000)])
-    area = NavigableArea.from_geometry(ponds, FRAME)
+    area = NavigableArea.from_geometry(ponds, FRAME, draught_m=9.0)
     result = plan(problem(area, own_ship(), (1000.0, 10000.0)), params(iterations=800))
     assert result.status == Status.NO_PATH and "no feasible path" in result.message
 
@@ -136,3 +136,27 @@ def test_nearest_and_near_queries_match_a_brute_force_scan(area):
         expected = in_grid[d2[in_grid] <= radius * radius]
         np.testing.assert_array_equal(np.sort(search._near(p, radius)), expected)  # the reused block
         np.testing.assert_array_equal(np.sort(search._near(p.copy(), radius)), expected)  # a new walk
+
+
+def test_an_area_made_for_a_shallower_draught_is_refused(area):
+    import dataclasses
+
+    shallow = dataclasses.replace(area, draught_m=6.0)  # the own ship draws 9 m
+    result = plan(problem(shallow, own_ship(), (1000.0, 11500.0)), params(iterations=200))
+    assert result.status == Status.NO_CHART and "6 m" in result.message and not result.waypoints
+
+
+def test_rewiring_keeps_every_turn_of_the_tree_path_feasible():
+    """ReWire changes a node's incoming course, and so the turns onto its children's legs: the tree
+    path itself (no shortcuts to hide it) must still fit every wheel-over distance."""
+    import dataclasses
+
+    from garrt_planner.feasibility import legs_fit_turns
+
+    wide = channel_area(width=3000.0, island=False)
+    prob = problem(wide, own_ship(east=1500.0, turning_radius=500.0), (1500.0, 11500.0),
+                   [target(1500.0, 8000.0, 180.0, 10.0, length=200.0)], plan_without_risk=False)  # fmt: skip
+    for seed in range(1, 13):
+        result = plan(prob, dataclasses.replace(params(iterations=4000, seed=seed), shortcut=False))
+        assert result.status == Status.SUCCESS, result.message
+        assert legs_fit_turns(result.points, prob.own_ship.course, prob.own_ship.turning_radius).all()

@@ -63,7 +63,7 @@ def test_replan_policy_reasons():
 
 def test_remaining_path_is_no_longer_clear_when_a_target_moves_onto_it():
     frame = LocalFrame(55.0, 10.0)
-    area = NavigableArea.from_geometry(shapely.box(-2000, -2000, 2000, 6000), frame)
+    area = NavigableArea.from_geometry(shapely.box(-2000, -2000, 2000, 6000), frame, draught_m=8.0)
     own = OwnShip(0.0, 0.0, 0.0, 6.0, 150.0, 0, 8.0, 300.0)
     remaining = np.array([[0.0, 5000.0]])
     clear_target = Vessel(1500.0, 3000.0, math.pi, 5.0, 100.0, 3)

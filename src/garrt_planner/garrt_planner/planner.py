@@ -39,6 +39,7 @@ class Status(IntEnum):
 
 SAMPLERS = ("triangulation", "rejection")
 DEFAULT_DOMAIN_MARGIN_M = 50.0
+SHORTENING_SHARE = 0.05  # of the time budget, after the search
 
 
 @dataclass(frozen=True)
@@ -130,7 +131,10 @@ def _result_with_points(
 def plan(problem: PlanningProblem, params: PlannerParameters = PlannerParameters()) -> PlanResult:
     """Plan an evasive path (or say why there is none); planning_time_s is the wall time of it all."""
     start = time.perf_counter()
-    result = _plan(problem, params)
+    budget = params.search.time_budget_s
+    # The search ends at its budget; shortening the path may use a further SHORTENING_SHARE of it.
+    deadline = start + budget * (1.0 + SHORTENING_SHARE) if budget else None
+    result = _plan(problem, params, deadline)
     if not result.density_used and result.status != Status.INVALID_INPUT:
         reason = "no density" if problem.density is None else "w1 = 0"
         result.message += f" ({reason}: w1 has no effect, cost = w2 * length)"
@@ -138,7 +142,7 @@ def plan(problem: PlanningProblem, params: PlannerParameters = PlannerParameters
     return result
 
 
-def _plan(problem: PlanningProblem, params: PlannerParameters) -> PlanResult:
+def _plan(problem: PlanningProblem, params: PlannerParameters, deadline: float | None) -> PlanResult:
     if params.sampler not in SAMPLERS:
         raise ValueError(f"unknown sampler {params.sampler!r}, expected one of {SAMPLERS}")
     problem_error = validate(problem)
@@ -148,6 +152,13 @@ def _plan(problem: PlanningProblem, params: PlannerParameters) -> PlanResult:
     own, area = problem.own_ship, problem.area
     assessments = assess(own, problem.targets, params.colregs, problem.held_encounters)
     result = PlanResult(Status.SUCCESS, "", assessments, density_used=cost.uses_density)
+    if area.draught_m < own.draught:
+        result.status = Status.NO_CHART
+        result.message = (
+            f"the navigable area was made for a draught of {area.draught_m:g} m, the own ship's is "
+            f"{own.draught:g} m: no chart for this ship"
+        )
+        return result
     if not area.contains(own.east, own.north):
         result.status, result.message = (
             Status.START_NOT_NAVIGABLE,
@@ -206,7 +217,7 @@ def _plan(problem: PlanningProblem, params: PlannerParameters) -> PlanResult:
         )
         return result
     result.tree_path = search.path
-    points = shorten(search.path, feasibility, cost) if params.shortcut else search.path
+    points = shorten(search.path, feasibility, cost, deadline) if params.shortcut else search.path
     if not feasibility.path(points):
         raise RuntimeError("internal error: the planned path breaks a constraint it was planned under")
     _result_with_points(result, problem, points, cost)

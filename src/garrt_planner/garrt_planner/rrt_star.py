@@ -277,9 +277,16 @@ class RRTStar:
     ) -> bool:
         """Make `new` the parent of j over an edge of this cost, course and length, if j's subtree allows."""
         kids = self.children[j]
+        kid_room = None
         if kids:
+            # The turn at j onto each child's leg changes with j's new incoming course: it must fit in
+            # j's new incoming leg, and what it leaves of each child's leg must still hold the turn
+            # at that child onto the grandchildren's legs.
             kid_turn = wheel_over_distance(self.radius_turn, wrap_angle(self.heading_in[kids] - heading))
             if room < kid_turn.max():
+                return False
+            kid_room = np.hypot(*(self.pos[kids] - self.pos[j]).T) - kid_turn
+            if (kid_room < [self._turn_needed(k) for k in kids]).any():
                 return False
         sub = self._subtree(j)
         new_length = self.length[new] + dist
@@ -294,10 +301,22 @@ class RRTStar:
         self.children[self.parent[j]].remove(j)
         self.children[new].append(j)
         self.parent[j], self.heading_in[j], self.room[j] = new, heading, room
+        if kid_room is not None:
+            self.room[kids] = kid_room
         moved = np.array([j, *sub])
         self.node_cost[moved] += self.node_cost[new] + edge_cost - self.node_cost[j]
         self.length[moved] += shift
         return True
+
+    def _turn_needed(self, k: int) -> float:
+        """The largest wheel-over distance of the turns at node k onto its children's legs."""
+        grandkids = self.children[k]
+        if not grandkids:
+            return 0.0
+        turns = wheel_over_distance(
+            self.radius_turn, wrap_angle(self.heading_in[grandkids] - self.heading_in[k])
+        )
+        return float(turns.max())
 
     def _rewire(self, new: int, near: np.ndarray, edge: np.ndarray) -> None:
         """ReWire: near nodes reached more cheaply through `new`; `edge` holds the edge costs to them

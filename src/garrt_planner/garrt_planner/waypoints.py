@@ -8,6 +8,7 @@ waypoint is the wheel-over distance of its turn, at least `MIN_ACCEPTANCE_LENGTH
 
 from __future__ import annotations
 
+import time
 from dataclasses import dataclass
 
 import numpy as np
@@ -28,11 +29,16 @@ class Waypoint:
     lon: float  # [deg]
 
 
-def shorten(points: np.ndarray, feasibility: Feasibility, cost: PathCost) -> np.ndarray:
-    """Greedy line-of-sight shortcuts that keep the path feasible and never raise its cost."""
+def shorten(
+    points: np.ndarray, feasibility: Feasibility, cost: PathCost, deadline: float | None = None
+) -> np.ndarray:
+    """Greedy line-of-sight shortcuts that keep the path feasible and never raise its cost.
+
+    Past `deadline` (a time.perf_counter() value) it stops: the path so far is feasible.
+    """
     path = np.asarray(points, float)
     i = 0
-    while i < len(path) - 2:
+    while i < len(path) - 2 and (deadline is None or time.perf_counter() < deadline):
         for j in range(len(path) - 1, i + 1, -1):
             replaced = cost.path_cost(path[i : j + 1])
             direct = float(cost.edge_costs(path[i], path[j])[0])
