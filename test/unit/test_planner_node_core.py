@@ -91,7 +91,7 @@ def test_a_give_way_encounter_is_held_until_the_target_is_past():
     own = OwnShip(0.0, 0.0, 0.0, 6.0, 150.0, 0, 8.0, 300.0)
     first = assess(own, [target])
     assert first[0].encounter == Encounter.HEAD_ON
-    held = held_encounters({}, first)
+    held = held_encounters(first)
     assert held == {11: Encounter.HEAD_ON}
     # Altered 35 degrees to starboard: afresh the target is no longer head-on ...
     evading = OwnShip(0.0, 0.0, math.radians(35.0), 6.0, 150.0, 0, 8.0, 300.0)
@@ -99,8 +99,10 @@ def test_a_give_way_encounter_is_held_until_the_target_is_past():
     # ... but the obligation stands until the target is past.
     still = assess(evading, [target], held=held)
     assert still[0].encounter == Encounter.HEAD_ON and still[0].at_risk
-    assert held_encounters(held, still) == held
+    assert held_encounters(still) == held
     past = Vessel(300.0, -500.0, math.pi, 5.0, 150.0, 11)
     after = assess(evading, [past], held=held)
-    assert after[0].encounter != Encounter.HEAD_ON and held_encounters(held, after) == {}
-    assert held_encounters(held, []) == {}  # a vanished track is forgotten
+    assert after[0].encounter != Encounter.HEAD_ON and held_encounters(after) == {}
+    assert held_encounters([]) == {}  # a vanished track is forgotten
+    # A fresh give-way classification replaces a held one (say the target turned).
+    assert assess(own, [target], held={11: Encounter.CROSSING_GIVE_WAY})[0].encounter == Encounter.HEAD_ON

@@ -3,6 +3,7 @@ node suite a scenario makes, the report's checks, and the report directory rules
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import math
 
@@ -133,7 +134,12 @@ def test_target_pass_measures_distance_and_domain_on_the_true_tracks():
     assert target_pass(own, target, 7, START_S).entered_domain
     # Head-on on one line: a give-way risk from the first sample.
     target[:, 2] = 0.0
-    risk = first_risk(own, {7: target}, _setup_stub())
+    setup = _setup_stub()
+    # The scenario's own target is at risk from time 0; without it, the record shows target 7's risk.
+    assert first_risk(own, {7: target}, setup)["mmsi"] == setup.scenario.targets[0].mmsi
+    risk = first_risk(
+        own, {7: target}, dataclasses.replace(setup, scenario=dataclasses.replace(setup.scenario, targets=[]))
+    )
     assert risk["encounter"] == "HEAD_ON" and risk["t_s"] == 0.0 and risk["mmsi"] == 7
 
 

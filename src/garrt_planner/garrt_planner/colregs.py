@@ -101,33 +101,29 @@ def assess(
 ) -> list[Assessment]:
     """CPA/TCPA, risk and encounter type of every target.
 
-    `held`: give-way encounters found earlier, by MMSI. Such a target keeps its encounter until it
-    is past the closest point (TCPA < 0), whatever the own ship's evasive course makes of it now:
-    the give-way vessel keeps out of the way "until the other vessel is finally past and clear"
-    (rule 8(d)). Without this, altering to starboard in a head-on makes the target look like a
-    crossing from port, and standing on would steer the own ship back towards it.
+    `held`: give-way encounters found earlier, by MMSI. Until such a target is past the closest
+    point (TCPA < 0) the own ship stays the give-way vessel, whatever its evasive course makes of the
+    target now: it keeps out of the way "until the other vessel is finally past and clear" (rule
+    8(d)). Without this, altering to starboard in a head-on makes the target look like a crossing
+    from port, and standing on would steer the own ship back towards it. A fresh give-way
+    classification (say the target turned) replaces the held one.
     """
     held = held or {}
     out = []
     for target in targets:
         dcpa, tcpa = cpa_tcpa(own, target)
-        if target.mmsi in held and tcpa >= 0.0:
-            out.append(Assessment(target, held[target.mmsi], dcpa, tcpa, True))
-            continue
         at_risk = 0.0 <= tcpa <= params.tcpa_max_s and dcpa <= params.dcpa_max_m
         encounter = classify(own, target, params) if at_risk else Encounter.NONE
+        if target.mmsi in held and tcpa >= 0.0 and encounter not in GIVE_WAY:
+            encounter, at_risk = held[target.mmsi], True
         out.append(Assessment(target, encounter, dcpa, tcpa, at_risk))
     return out
 
 
-def held_encounters(held: Mapping[int, Encounter], assessments: list[Assessment]) -> dict[int, Encounter]:
-    """The give-way encounters to hold after this assessment: new ones added, passed ones (TCPA < 0)
-    and vanished targets dropped."""
-    out = {}
-    for a in assessments:
-        if a.encounter in GIVE_WAY and a.tcpa_s >= 0.0:
-            out[a.target.mmsi] = held.get(a.target.mmsi, a.encounter)
-    return out
+def held_encounters(assessments: list[Assessment]) -> dict[int, Encounter]:
+    """The give-way encounters to hold after this assessment (made with the earlier ones held):
+    passed targets (TCPA < 0) and vanished ones drop out."""
+    return {a.target.mmsi: a.encounter for a in assessments if a.encounter in GIVE_WAY and a.tcpa_s >= 0.0}
 
 
 @dataclass(frozen=True)

@@ -401,7 +401,7 @@ class PlannerNode(Node):
         params = self._planner_parameters(values)
         with self._lock:
             assessments = assess(own, targets, params.colregs, self._held)
-            self._held = held_encounters(self._held, assessments)
+            self._held = held_encounters(assessments)
         give_way = sorted((a for a in assessments if a.encounter in GIVE_WAY), key=lambda a: a.tcpa_s)
         if give_way:
             reason = self._policy.reason(now, [a.target for a in give_way])

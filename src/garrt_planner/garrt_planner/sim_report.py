@@ -153,6 +153,13 @@ def depth_along(own: np.ndarray, chart: ChartData, setup: SimSetup) -> dict:
 def first_risk(own: np.ndarray, targets: dict[int, np.ndarray], setup: SimSetup) -> dict | None:
     """The first time (and target, encounter) the own ship had to give way, from the recorded states."""
     spec = setup.scenario.own_ship
+    # The scenario's own states at time 0 come first: the recorder may hear the nodes a little late.
+    ship = OwnShip(*spec.in_frame(setup.frame), spec.length_m, 0, spec.draught_m, spec.turning_radius_m)
+    initial = [Vessel(*t.in_frame(setup.frame), t.length_m, t.mmsi) for t in setup.scenario.targets]
+    for a in assess(ship, initial):
+        if a.at_risk and a.encounter in GIVE_WAY:
+            return {"t_s": 0.0, "mmsi": a.target.mmsi, "encounter": a.encounter.name,
+                    "dcpa_m": a.dcpa_m, "tcpa_s": a.tcpa_s}  # fmt: skip
     tracks = {m: _unique_by_time(t) for m, t in targets.items() if len(t)}
     next_t = -math.inf
     for t, north, east, course, speed in own:
