@@ -112,6 +112,7 @@ class BagPlayerNode(Node):
         if not self._count:
             raise ValueError(f"{path}: no messages to play on {', '.join(self._topics) or 'any topic'}")
         self._start_ns = info["start_ns"]
+        self._end_ns = info["end_ns"]
         self._status.ok(
             f"ready to play {self._count} messages on {', '.join(self._topics)}",
             duration_s=f"{info['duration_s']:.1f}",
@@ -158,8 +159,8 @@ class BagPlayerNode(Node):
                 self._status.ok(f"done: played {self._played} messages", loops=self._loops)
 
     def _on_clock_tick(self) -> None:
-        if self._messages is not None and not self._done:
-            self._clock_publisher.publish(clock_message(self._bag_time_ns() / _NS))
+        if self._messages is not None and not self._done:  # the clock never runs past the bag's end
+            self._clock_publisher.publish(clock_message(min(self._bag_time_ns(), self._end_ns) / _NS))
 
 
 def main(args: list[str] | None = None) -> int:
