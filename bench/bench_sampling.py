@@ -34,8 +34,8 @@ import numpy as np
 
 REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO / "src" / "garrt_enc"))
-
 import shapely  # noqa: E402
+from machine_info import cpu_model  # noqa: E402  (beside this script)
 
 from garrt_enc import area_builder  # noqa: E402
 from garrt_enc.area_builder import build_navigable_area  # noqa: E402
@@ -221,16 +221,6 @@ def bench_region(chart, name: str, label: str, box) -> dict:
     }
 
 
-def _cpu_model() -> str:
-    try:
-        for line in Path("/proc/cpuinfo").read_text().splitlines():
-            if line.startswith("model name"):
-                return line.split(":", 1)[1].strip()
-    except OSError:
-        pass
-    return platform.processor() or "unknown"
-
-
 def _report(results: dict) -> None:
     print(f"configuring the sampling spaces, D = {DRAUGHT_M:g} + {CLEARANCE_M:g} m, {RUNS} runs [CPU s]")
     print(f"  {'region':<10} {'area ratio':>10} {'rejection':>18} {'triangulation':>18}")
@@ -262,7 +252,7 @@ def main() -> int:
         "sigma_band": SIGMA_BAND,
         "machine": {
             "cpus": os.cpu_count(),
-            "cpu_model": _cpu_model(),
+            "cpu_model": cpu_model(),
             "python": platform.python_version(),
             "numpy": np.__version__,
             "shapely": shapely.__version__,

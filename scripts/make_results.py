@@ -18,6 +18,7 @@ from pathlib import Path
 
 REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO / "bench" / "figures"))
+sys.path.insert(0, str(REPO / "bench"))
 
 import fig2_chart  # noqa: E402
 import fig3_densities  # noqa: E402
@@ -30,6 +31,7 @@ import matplotlib  # noqa: E402
 import numpy as np  # noqa: E402
 import scipy  # noqa: E402
 import shapely  # noqa: E402
+from machine_info import cpu_model  # noqa: E402
 from results_markdown import write_results  # noqa: E402
 
 FIGURE_SCRIPTS = {
@@ -41,16 +43,6 @@ FIGURE_SCRIPTS = {
     "fig7_density": fig7_density,
 }
 BENCH_RESULTS = ("chart", "density", "sampling", "planner")
-
-
-def cpu_model() -> str:
-    try:
-        for line in Path("/proc/cpuinfo").read_text().splitlines():
-            if line.startswith("model name"):
-                return line.split(":", 1)[1].strip()
-    except OSError:
-        pass
-    return platform.processor() or "unknown"
 
 
 def machine() -> dict:
