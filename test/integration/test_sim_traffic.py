@@ -64,7 +64,12 @@ def test_reports_at_class_a_intervals_on_the_true_tracks(launch, probe):
     reports = probe.collect(AisReport, "ais/reports", 100)
     pictures = probe.collect(VesselStateArray, "targets", 100)
     _drive_clock(probe, seconds=300.0)
-    probe.spin_until(lambda: len(reports) >= 70, 10, "the AIS reports of 300 s")
+    expected = {t["mmsi"]: int(280 / interval) for t, interval in zip(TARGETS, (10.0, 6.0), strict=True)}
+
+    def all_arrived() -> bool:  # each target's reports of the 300 s, not only enough of them in all
+        return all(sum(r.mmsi == m for r in reports) >= n for m, n in expected.items())
+
+    probe.spin_until(all_arrived, 20, "the AIS reports of 300 s")
     assert node.alive, node.output()
 
     frame = LocalFrame(*ORIGIN)
