@@ -142,6 +142,23 @@ class Probe:
         self.node.destroy_node()
 
 
+def plan_when_ready(probe: Probe, request, timeout_s: float = 60.0):
+    """Call plan_path, asking again while the planner has not yet received its own navigable area.
+
+    The probe seeing the latched area does not mean the planner has it: discovery on the two links
+    finishes at different times.
+    """
+    from garrt_msgs.msg import WaypointSequence
+    from garrt_msgs.srv import PlanPath
+
+    deadline = time.monotonic() + timeout_s
+    reply = probe.call(PlanPath, "plan_path", request, timeout_s=30)
+    while reply.plan.status == WaypointSequence.NO_CHART and time.monotonic() < deadline:
+        probe.executor.spin_once(timeout_sec=0.2)
+        reply = probe.call(PlanPath, "plan_path", request, timeout_s=30)
+    return reply
+
+
 def set_parameters(probe: Probe, node_name: str, **values: Any) -> list:
     """Set parameters on a running node through its set_parameters service; returns the results."""
     from rcl_interfaces.srv import SetParameters

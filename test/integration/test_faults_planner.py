@@ -11,7 +11,7 @@ import pytest
 
 from garrt_msgs.msg import NavigableArea, VesselState, VesselStateArray, Waypoint, WaypointSequence
 from garrt_msgs.srv import PlanPath
-from ros_harness import LATCHED, set_parameters
+from ros_harness import LATCHED, plan_when_ready, set_parameters
 
 pytestmark = pytest.mark.integration
 CONFIG = Path(__file__).resolve().parents[2] / "config"
@@ -130,7 +130,7 @@ def test_without_a_density_grid_the_plan_says_w1_has_no_effect(launch, probe):
         scenario.goal[1], scenario.goal[0]
     )
     request.goal = Waypoint(north=float(goal_north), east=float(goal_east))
-    reply = probe.call(PlanPath, "plan_path", request, timeout_s=30)
+    reply = plan_when_ready(probe, request)
     assert reply.plan.status == WaypointSequence.SUCCESS and NO_DENSITY in reply.plan.message
     assert planner.alive, planner.output()
 

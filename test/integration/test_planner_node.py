@@ -13,7 +13,7 @@ import pytest
 
 from data_paths import shared_data
 from garrt_msgs.msg import NavigableArea, VesselState, VesselStateArray, WaypointSequence
-from ros_harness import LATCHED, set_parameters
+from ros_harness import LATCHED, plan_when_ready, set_parameters
 
 pytestmark = pytest.mark.integration
 CONFIG = Path(__file__).resolve().parents[2] / "config"
@@ -258,7 +258,7 @@ def test_plan_path_answers_what_if_requests_and_refuses_bad_ones(launch, probe):
         goal=Waypoint(north=float(goal_north), east=float(goal_east)),
         targets=[_state(t, frame, t.mmsi) for t in scenario.targets],
     )
-    reply = probe.call(PlanPath, "plan_path", request, timeout_s=30)
+    reply = plan_when_ready(probe, request)
     assert reply.plan.status == WaypointSequence.SUCCESS and reply.plan.encounter == WaypointSequence.HEAD_ON
     _verify(reply.plan, scenario, area, from_message)
 

@@ -3,14 +3,12 @@ never a dead node."""
 
 from __future__ import annotations
 
-import time
-
 import pytest
 from test_faults_planner import Traffic, load, start_nodes
 
 from garrt_msgs.msg import NavigableArea, Waypoint, WaypointSequence
 from garrt_msgs.srv import PlanPath
-from ros_harness import set_parameters
+from ros_harness import plan_when_ready, set_parameters
 
 pytestmark = pytest.mark.integration
 
@@ -23,11 +21,7 @@ def test_an_unknown_sampler_leaves_the_node_up_and_answering(launch, probe):
     results = set_parameters(probe, "planner_node", sampler="uniform")
     request = PlanPath.Request(own_ship=traffic.own, targets=traffic.targets,
                                goal=Waypoint(east=traffic.own.east + 3000.0, north=traffic.own.north))  # fmt: skip
-    reply = probe.call(PlanPath, "plan_path", request, timeout_s=30)
-    deadline = time.monotonic() + 30.0
-    while reply.plan.status == WaypointSequence.NO_CHART and time.monotonic() < deadline:
-        probe.executor.spin_once(timeout_sec=0.2)  # the planner's own copy of the area is on its way
-        reply = probe.call(PlanPath, "plan_path", request, timeout_s=30)
+    reply = plan_when_ready(probe, request)
     if results[0].successful:  # taken: the reply must say why no plan was made
         assert reply.plan.status == WaypointSequence.INVALID_INPUT and "sampler" in reply.plan.message
     else:
