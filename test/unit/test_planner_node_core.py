@@ -65,11 +65,15 @@ def test_remaining_path_is_no_longer_clear_when_a_target_moves_onto_it():
     frame = LocalFrame(55.0, 10.0)
     area = NavigableArea.from_geometry(shapely.box(-2000, -2000, 2000, 6000), frame, draught_m=8.0)
     own = OwnShip(0.0, 0.0, 0.0, 6.0, 150.0, 0, 8.0, 300.0)
-    remaining = np.array([[0.0, 5000.0]])
+    plan = np.array([[0.0, -500.0], [0.0, 5000.0]])  # the first waypoint is behind the own ship
     clear_target = Vessel(1500.0, 3000.0, math.pi, 5.0, 100.0, 3)
-    assert remaining_path_clear(area, own, [clear_target], assess(own, [clear_target]), remaining)
+    assert remaining_path_clear(area, own, [clear_target], assess(own, [clear_target]), plan)
     blocking = Vessel(0.0, 3000.0, math.pi, 5.0, 100.0, 3)
-    assert not remaining_path_clear(area, own, [blocking], assess(own, [blocking]), remaining)
+    assert not remaining_path_clear(area, own, [blocking], assess(own, [blocking]), plan)
+    on_the_passed_leg_only = Vessel(0.0, -900.0, math.pi, 5.0, 100.0, 3)
+    assert remaining_path_clear(
+        area, own, [on_the_passed_leg_only], assess(own, [on_the_passed_leg_only]), plan
+    )
 
 
 def test_density_grid_is_shifted_into_the_chart_frame():

@@ -132,9 +132,9 @@ def plan(problem: PlanningProblem, params: PlannerParameters = PlannerParameters
     """Plan an evasive path (or say why there is none); planning_time_s is the wall time of it all."""
     start = time.perf_counter()
     budget = params.search.time_budget_s
-    # The search ends at its budget; shortening the path may use a further SHORTENING_SHARE of it.
-    deadline = start + budget * (1.0 + SHORTENING_SHARE) if budget else None
-    result = _plan(problem, params, deadline)
+    # Set-up and search end at the budget; shortening the path may use a further SHORTENING_SHARE of it.
+    deadlines = (start + budget, start + budget * (1.0 + SHORTENING_SHARE)) if budget else (None, None)
+    result = _plan(problem, params, *deadlines)
     if not result.density_used and result.status != Status.INVALID_INPUT:
         reason = "no density" if problem.density is None else "w1 = 0"
         result.message += f" ({reason}: w1 has no effect, cost = w2 * length)"
@@ -142,7 +142,12 @@ def plan(problem: PlanningProblem, params: PlannerParameters = PlannerParameters
     return result
 
 
-def _plan(problem: PlanningProblem, params: PlannerParameters, deadline: float | None) -> PlanResult:
+def _plan(
+    problem: PlanningProblem,
+    params: PlannerParameters,
+    search_deadline: float | None,
+    shortening_deadline: float | None,
+) -> PlanResult:
     if params.sampler not in SAMPLERS:
         raise ValueError(f"unknown sampler {params.sampler!r}, expected one of {SAMPLERS}")
     problem_error = validate(problem)
@@ -207,7 +212,7 @@ def _plan(problem: PlanningProblem, params: PlannerParameters, deadline: float |
         result.encounter, result.target_mmsi = give_way[0].encounter, give_way[0].target.mmsi
 
     sampler = area.triangulation_sampler() if params.sampler == "triangulation" else area.rejection_sampler()
-    search = RRTStar(feasibility, cost, sampler, problem.goal, params.search).run()
+    search = RRTStar(feasibility, cost, sampler, problem.goal, params.search).run(search_deadline)
     result.search, result.iterations = search, search.iterations
     result.first_solution_s, result.trace = search.first_solution_s, search.trace
     if search.path is None:
@@ -217,7 +222,7 @@ def _plan(problem: PlanningProblem, params: PlannerParameters, deadline: float |
         )
         return result
     result.tree_path = search.path
-    points = shorten(search.path, feasibility, cost, deadline) if params.shortcut else search.path
+    points = shorten(search.path, feasibility, cost, shortening_deadline) if params.shortcut else search.path
     if not feasibility.path(points):
         raise RuntimeError("internal error: the planned path breaks a constraint it was planned under")
     _result_with_points(result, problem, points, cost)

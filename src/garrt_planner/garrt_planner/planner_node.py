@@ -406,8 +406,7 @@ class PlannerNode(Node):
         if give_way:
             reason = self._policy.reason(now, [a.target for a in give_way])
             if reason is None and self._current is not None and self._current.points is not None:
-                remaining = self._remaining_points(own, self._current.points)
-                if not remaining_path_clear(area, own, targets, assessments, remaining):
+                if not remaining_path_clear(area, own, targets, assessments, self._current.points):
                     reason = "the current plan is no longer feasible"
             if reason is None:
                 return
@@ -424,12 +423,6 @@ class PlannerNode(Node):
             self._policy.forget()
             self._failed_attempts = 0
         self._submit(area, own, targets, values, params, ahead, now, reason)
-
-    @staticmethod
-    def _remaining_points(own: OwnShip, points: np.ndarray) -> np.ndarray:
-        """The plan's waypoints still ahead of the own ship (from the one after the nearest)."""
-        nearest = int(np.linalg.norm(points - [own.east, own.north], axis=1).argmin())
-        return points[nearest + 1 :]
 
     def _goal(self, area, own: OwnShip, ahead_m: float) -> np.ndarray | None:
         route = self._route(area)

@@ -67,12 +67,16 @@ def remaining_path_clear(
     own: OwnShip,
     targets: list[Vessel],
     assessments: list[Assessment],
-    remaining: np.ndarray,
+    plan_points: np.ndarray,
 ) -> bool:
-    """Whether the rest of a plan, sailed from the own ship's position now, is still in water,
-    clear of every target domain and on the right side of the give-way targets (turns not rechecked:
-    the ship may be mid-turn)."""
-    points = np.vstack([[own.east, own.north], np.asarray(remaining, float).reshape(-1, 2)])
+    """Whether the rest of a plan (its waypoints from the one after the nearest to the own ship), sailed
+    from the own ship's position now, is still in water, clear of every target domain and on the right
+    side of the give-way targets (turns not rechecked: the ship may be mid-turn)."""
+    plan_points = np.asarray(plan_points, float).reshape(-1, 2)
+    nearest = (
+        int(np.linalg.norm(plan_points - [own.east, own.north], axis=1).argmin()) if len(plan_points) else -1
+    )
+    points = np.vstack([[own.east, own.north], plan_points[nearest + 1 :]])
     if len(points) < 2:
         return True
     feasibility = Feasibility(area, own, targets, side_rules(assessments))

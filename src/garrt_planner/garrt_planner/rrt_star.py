@@ -389,10 +389,15 @@ class RRTStar:
             self.goal_index, _ = self._insert_best(self.goal, np.union1d(self._near(self.goal, step), [new]))
         return new
 
-    def run(self) -> SearchResult:
+    def run(self, deadline: float | None = None) -> SearchResult:
+        """Search until the iteration cap or the time budget; `deadline` (a time.perf_counter() value)
+        ends it earlier, so a caller can count its own set-up against the budget."""
         params = self.params
         t_start = time.perf_counter()
-        deadline = t_start + params.time_budget_s if params.time_budget_s else math.inf
+        deadline = min(
+            deadline if deadline is not None else math.inf,
+            t_start + params.time_budget_s if params.time_budget_s else math.inf,
+        )
         max_iterations = params.max_iterations or math.inf
         first_solution, trace, iterations = None, [], 0
         while iterations < max_iterations and time.perf_counter() < deadline:
@@ -401,7 +406,7 @@ class RRTStar:
             new = self._extend(sample, self._nearest(sample))
             # a goal-biased sample is followed step by step while the way is free (RRT-Connect's
             # greedy extension); every step is a regular RRT* insertion with BestParent and ReWire
-            while sample is self.goal and new >= 0 and self.goal_index < 0:
+            while sample is self.goal and new >= 0 and self.goal_index < 0 and time.perf_counter() < deadline:
                 new = self._extend(self.goal, new)
             if self.goal_index >= 0 and self.node_cost[self.goal_index] < self.best_cost - 1e-9:
                 self.best_cost = float(self.node_cost[self.goal_index])
