@@ -48,7 +48,12 @@ SIMPLIFY_M = 10.0
 DISTANCE_M = (3000.0, 12000.0)  # start-goal distance range
 KNOT = 1852.0 / 3600.0
 FOLLOWABLE = (Status.SUCCESS, Status.NO_RISK, Status.STAND_ON)
-SEARCH = {"time_budget_s": 1.0, "max_iterations": 5000, "step_m": 300.0}  # the default budget
+_DEFAULTS = SearchParameters()
+SEARCH = {  # what the planner node and `garrt plan` use unless told otherwise
+    "time_budget_s": _DEFAULTS.time_budget_s,
+    "max_iterations": _DEFAULTS.max_iterations,
+    "step_m": _DEFAULTS.step_m,
+}
 RESULT = REPO / "bench" / "results" / "verify.json"
 
 
