@@ -105,7 +105,17 @@ def test_unreachable_goal_gives_no_path():
     ponds = shapely.union_all([shapely.box(0, 0, 2000, 5000), shapely.box(0, 6000, 2000, 11000)])
     area = NavigableArea.from_geometry(ponds, FRAME, draught_m=9.0)
     result = plan(problem(area, own_ship(), (1000.0, 10000.0)), params(iterations=800))
-    assert result.status == Status.NO_PATH and "no feasible path" in result.message
+    assert result.status == Status.NO_PATH and "not connected" in result.message
+    assert result.iterations == 0  # known without a search
+
+
+def test_a_goal_astern_in_a_channel_too_narrow_to_turn_gives_no_path():
+    from planner_fixtures import channel_area
+
+    narrow = channel_area(width=300.0, island=False)
+    own = own_ship(east=150.0, north=6000.0, course_deg=0.0, turning_radius=1000.0)
+    result = plan(problem(narrow, own, (150.0, 2000.0)), params(iterations=800))
+    assert result.status == Status.NO_PATH and "no feasible path found in 800 iterations" in result.message
 
 
 def test_target_on_top_of_own_ship_gives_no_path(area):

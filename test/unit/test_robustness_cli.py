@@ -287,8 +287,8 @@ def test_goal_unreachable(tmp_path, ponds):
     target = {"mmsi": 5, "lat": 55.01, "lon": 10.015, "course_deg": 270, "speed_kn": 8, "length_m": 100}
     scenario = pond_scenario(tmp_path, ponds, (10.005, 55.01), (10.04, 55.01), [target])
     plan = _plan_status(tmp_path, scenario)
-    assert plan["status"] == "NO_PATH" and "no feasible path" in plan["message"]
-    assert plan["waypoints"] == [] and plan["iterations"] > 0
+    assert plan["status"] == "NO_PATH" and "not connected" in plan["message"]
+    assert plan["waypoints"] == [] and plan["iterations"] == 0
 
 
 def test_target_on_top_of_own_ship(tmp_path, ponds):

@@ -59,6 +59,13 @@ class NavigableArea:
         lines = shapely.linestrings(np.stack([starts, ends], axis=1))
         return shapely.covers(self.geometry, lines)
 
+    def connected(self, a: tuple[float, float], b: tuple[float, float]) -> bool:
+        """Whether points a and b (east, north) lie in one connected part of the navigable water:
+        parts that touch only at a point are separate, as no ship passes through a point."""
+        parts = shapely.get_parts(self.geometry)
+        around_a = parts[shapely.intersects_xy(parts, a[0], a[1])]
+        return bool(shapely.intersects_xy(around_a, b[0], b[1]).any())
+
     def triangulation_sampler(self) -> TriangulationSampler:
         return TriangulationSampler(self.vertices, self.triangles)
 

@@ -173,6 +173,10 @@ def _plan(
     if not area.contains(*problem.goal):
         result.status, result.message = Status.GOAL_NOT_NAVIGABLE, "goal is outside the navigable area"
         return result
+    if not area.connected((own.east, own.north), problem.goal):
+        result.status = Status.NO_PATH
+        result.message = "the goal lies in water not connected to the own ship's position (for this draught)"
+        return result
 
     give_way = sorted((a for a in assessments if a.encounter in GIVE_WAY), key=lambda a: a.tcpa_s)
     at_risk = [a for a in assessments if a.at_risk]
