@@ -5,6 +5,7 @@ one the node declares."""
 from __future__ import annotations
 
 import ast
+import importlib
 import py_compile
 import re
 from pathlib import Path
@@ -44,14 +45,8 @@ def _nodes(path: Path) -> list[dict]:
 
 
 def _declared_parameters(module: str) -> set[str]:
-    """The names of the ParameterSpec entries of a node module (read from its source)."""
-    package = module.split(".")[0]
-    source = (REPO / "src" / package / Path(*module.split("."))).with_suffix(".py").read_text()
-    return {
-        call.args[0].value
-        for call in ast.walk(ast.parse(source))
-        if isinstance(call, ast.Call) and getattr(call.func, "id", None) == "ParameterSpec"
-    }
+    """The names of the ParameterSpec entries a node module declares (its PARAMETERS list)."""
+    return {spec.name for spec in importlib.import_module(module).PARAMETERS}
 
 
 def test_the_suite_and_the_simulation_have_launch_files():

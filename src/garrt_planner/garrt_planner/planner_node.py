@@ -32,7 +32,7 @@ from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPo
 from visualization_msgs.msg import MarkerArray
 
 from garrt_enc.area_message import from_message as area_from_message
-from garrt_enc.ros_parameters import ParameterSpec, declare_parameters, parameter_values
+from garrt_enc.ros_parameters import declare_parameters, parameter_values
 from garrt_enc.ros_runtime import run_node
 from garrt_enc.ros_status import NodeStatus
 from garrt_msgs.msg import AisReport, VesselState, VesselStateArray, WaypointSequence
@@ -51,17 +51,17 @@ from garrt_planner.plan_message import (
     waypoint_sequence,
 )
 from garrt_planner.planner import (
-    DEFAULT_DOMAIN_MARGIN_M,
     PlannerParameters,
     PlanningProblem,
     PlanResult,
     Status,
     plan,
 )
-from garrt_planner.replan_policy import ReplanParameters, ReplanPolicy, remaining_path_clear
+from garrt_planner.planner_node_parameters import PARAMETERS
+from garrt_planner.replan_policy import ReplanPolicy, remaining_path_clear
 from garrt_planner.route_goal import goal_on_route
 from garrt_planner.rrt_star import SearchParameters
-from garrt_planner.target_tracks import DEFAULT_TIMEOUT_S, TargetTracks
+from garrt_planner.target_tracks import TargetTracks
 
 LATCHED = QoSProfile(
     depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL
@@ -74,108 +74,6 @@ LATCHED_GRIDS = QoSProfile(
 )
 
 MAX_CLOCK_AHEAD_S = 5.0  # how far a sender's clock may run ahead of this node's before its stamps are refused
-
-PARAMETERS = [
-    # own ship particulars (a VesselState's own length/draught win when it carries them)
-    ParameterSpec("own_length_m", 180.0, "own ship length overall, m", minimum=1.0, maximum=500.0),
-    ParameterSpec(
-        "own_draught_m",
-        9.5,
-        "own ship draught, m (selects the density grid class)",
-        minimum=0.0,
-        maximum=30.0,
-    ),
-    ParameterSpec(
-        "own_turning_radius_m", 500.0, "own ship minimum turning radius, m", minimum=0.0, maximum=20000.0
-    ),
-    # cost and search
-    ParameterSpec("w1", 1.0, "weight of the density term: w1 * integral(1 - F) ds", minimum=0.0),
-    ParameterSpec("w2", 1.0, "weight of the path length", minimum=0.0),
-    ParameterSpec("time_budget_s", 1.0, "RRT* time budget per plan, s", minimum=0.01, maximum=60.0),
-    ParameterSpec(
-        "deadline_margin_s",
-        0.5,
-        "a plan not back within budget + this margin is a TIMEOUT, s",
-        minimum=0.0,
-        maximum=60.0,
-    ),
-    ParameterSpec("max_iterations", 20000, "RRT* iteration cap per plan"),
-    ParameterSpec(
-        "domain_margin_m",
-        DEFAULT_DOMAIN_MARGIN_M,
-        "kept clear beyond each target's 8L x 3.2L comfort zone, for track-keeping error, m",
-        minimum=0.0,
-        maximum=5000.0,
-    ),
-    ParameterSpec("step_m", 300.0, "RRT* extension step, m", minimum=1.0, maximum=100000.0),
-    ParameterSpec("seed", 1, "random seed of the search (same inputs and seed: same plan)"),
-    ParameterSpec("sampler", "triangulation", "triangulation (the paper's) or rejection (the baseline)"),
-    # COLREGs and risk (defaults: see garrt_planner.colregs)
-    ParameterSpec(
-        "dcpa_max_m", ColregsParameters.dcpa_max_m, "a target is at risk when DCPA <= this, m", minimum=0.0
-    ),
-    ParameterSpec("tcpa_max_s", ColregsParameters.tcpa_max_s, "... and 0 <= TCPA <= this, s", minimum=0.0),
-    ParameterSpec(
-        "head_on_bearing_deg",
-        ColregsParameters.head_on_bearing_deg,
-        "head-on: target within this of own bow, deg",
-        minimum=0.0,
-        maximum=90.0,
-    ),
-    ParameterSpec(
-        "reciprocal_tolerance_deg",
-        ColregsParameters.reciprocal_tolerance_deg,
-        "head-on: courses reciprocal within this, deg",
-        minimum=0.0,
-        maximum=90.0,
-    ),
-    ParameterSpec(
-        "overtaking_sector_deg",
-        ColregsParameters.overtaking_sector_deg,
-        "overtaking: relative bearing beyond this (rule 13: 112.5), deg",
-        minimum=90.0,
-        maximum=180.0,
-    ),
-    # replanning
-    ParameterSpec("assess_period_s", 1.0, "how often the traffic is assessed, s", minimum=0.05, maximum=60.0),
-    ParameterSpec(
-        "replan_period_s",
-        ReplanParameters.period_s,
-        "replan at least this often in an encounter, s",
-        minimum=0.5,
-    ),
-    ParameterSpec(
-        "target_position_tolerance_m",
-        ReplanParameters.target_position_tolerance_m,
-        "replan when a target is this far from its predicted position, m",
-        minimum=0.0,
-    ),
-    ParameterSpec(
-        "target_course_tolerance_deg",
-        ReplanParameters.target_course_tolerance_deg,
-        "... or its course changed by more than this, deg",
-        minimum=0.0,
-    ),
-    ParameterSpec(
-        "goal_past_encounter_m",
-        1500.0,
-        "goal distance along the route past the own ship's position at TCPA, m",
-        minimum=0.0,
-    ),
-    ParameterSpec(
-        "track_timeout_s", DEFAULT_TIMEOUT_S, "AIS/target tracks older than this are dropped, s", minimum=1.0
-    ),
-    ParameterSpec(
-        "nominal_route_latlon",
-        [],
-        "nominal route [lat0, lon0, lat1, lon1, ...], deg",
-        array_type=Parameter.Type.DOUBLE_ARRAY,
-    ),
-    ParameterSpec(
-        "use_density_service", True, "ask density_node's get_density_grid when no grid was received"
-    ),
-    ParameterSpec("publish_tree", False, "add the search tree to the RViz markers"),
-]
 
 
 class PlannerNode(Node):
