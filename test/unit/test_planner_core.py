@@ -170,3 +170,16 @@ def test_rewiring_keeps_every_turn_of_the_tree_path_feasible():
         result = plan(prob, dataclasses.replace(params(iterations=4000, seed=seed), shortcut=False))
         assert result.status == Status.SUCCESS, result.message
         assert legs_fit_turns(result.points, prob.own_ship.course, prob.own_ship.turning_radius).all()
+
+
+def test_a_caller_deadline_ends_the_search_before_its_own_budget(area):
+    import time
+
+    from garrt_planner.feasibility import Feasibility
+    from garrt_planner.rrt_star import RRTStar, SearchParameters
+
+    own = own_ship()
+    search = RRTStar(Feasibility(area, own), PathCost(0.0, 1.0), area.triangulation_sampler(), (1000.0, 11500.0),
+                     SearchParameters(time_budget_s=30.0, max_iterations=None))  # fmt: skip
+    result = search.run(deadline=time.perf_counter() + 0.2)
+    assert 0.2 <= result.planning_time_s < 1.0  # far from the 30 s budget, whatever the machine's load
