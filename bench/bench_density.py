@@ -3,7 +3,8 @@
 1. 1e7 positions -> normalised 1024^2 grid: GARRT's linear binning + fftconvolve with a relative
    4.5-bandwidth cut, KDEpy's FFTKDE used naively (data in metres) and KDEpy used correctly (data in
    bandwidth units), each against the exact Gaussian KDE (scipy gaussian_kde with the same fixed H)
-   on a subset of the positions, evaluated on every 4th node of the grid.
+   on a subset of the positions, evaluated on every 4th node of the grid; and GARRT's grid of all
+   1e7 positions against the exact sum over all of them at the grid's highest nodes and random ones.
 2. Cost against the number of positions (a least-squares line and its residual).
 3. NMEA decoding rate: garrt's reader against a plain pyais loop on the DMA sample.
 4. Dask: the same grid from 1-8 copies of the DMA sample on a 2-worker LocalCluster against one process.
@@ -44,6 +45,8 @@ EXTENT_M = 40_000.0
 BANDWIDTH_M = 100.0
 EXACT_SUBSET = 2_000
 EXACT_STRIDE = 4  # exact KDE on every 4th node: 256^2 nodes x 2000 points
+FULL_CHECK_NODES = (64, 192)  # exact sums over all positions: at the grid's highest nodes, at random ones
+EXACT_REACH = 12.0  # bandwidths; the terms of farther positions are below 1e-31 of a kernel's peak
 SCALING_SIZES = (300_000, 1_000_000, 3_000_000, 10_000_000)
 DASK_FILE_COUNTS = (1, 2, 4, 8)
 REPEATS = 3
@@ -120,6 +123,36 @@ def accuracy(approx: np.ndarray, exact: np.ndarray) -> dict:
     }
 
 
+def exact_at_nodes(east, north, nodes_east, nodes_north) -> np.ndarray:
+    """The exact Gaussian KDE (H = h^2 I) of every position at the given nodes, unnormalised."""
+    order = np.argsort(east)
+    east, north = east[order], north[order]
+    reach = EXACT_REACH * BANDWIDTH_M
+    values = np.empty(len(nodes_east))
+    for i, (ne, nn) in enumerate(zip(nodes_east, nodes_north, strict=True)):
+        lo, hi = np.searchsorted(east, [ne - reach, ne + reach])
+        de, dn = east[lo:hi] - ne, north[lo:hi] - nn
+        near = np.abs(dn) <= reach
+        values[i] = np.exp(-0.5 * (de[near] ** 2 + dn[near] ** 2) / BANDWIDTH_M**2).sum()
+    return values
+
+
+def full_set_accuracy(east, north, rng) -> dict:
+    """GARRT's normalised grid of all positions against exact sums at its highest and at random nodes
+    (the exact values normalised by the largest of them, which the highest nodes hold)."""
+    grid = garrt_kde(east, north)
+    top, random = FULL_CHECK_NODES
+    flat = np.concatenate([np.argsort(grid, axis=None)[-top:], rng.choice(grid.size, random, replace=False)])
+    rows, cols = np.unravel_index(flat, grid.shape)
+    spec = grid_spec()
+    exact = exact_at_nodes(
+        east, north, spec.east0 + spec.resolution * cols, spec.north0 + spec.resolution * rows
+    )
+    error = np.abs(grid[rows, cols] - exact / exact.max())
+    return {"positions": int(len(east)), "nodes": int(len(flat)), "max_abs_error_of_max": float(error.max()),
+            "mean_abs_error_of_max": float(error.mean())}  # fmt: skip
+
+
 def compare_methods(east, north, rng) -> dict:
     print(f"[1/4] {len(east):,} positions -> {GRID}^2 grid, three methods", file=sys.stderr)
     _, garrt_s, garrt_all = best_of(REPEATS, garrt_kde, east, north)
@@ -129,6 +162,8 @@ def compare_methods(east, north, rng) -> dict:
     pick = rng.choice(len(east), EXACT_SUBSET, replace=False)
     se, sn = east[pick], north[pick]
     exact = exact_kde(se, sn)
+    print(f"      exact KDE of all {len(east):,} positions at {sum(FULL_CHECK_NODES)} nodes", file=sys.stderr)
+    full = full_set_accuracy(east, north, rng)
     return {
         "positions": int(len(east)),
         "grid": [GRID, GRID],
@@ -147,6 +182,7 @@ def compare_methods(east, north, rng) -> dict:
         "speedup_vs_kdepy": {"naive": naive_s / garrt_s, "bandwidth_units": correct_s / garrt_s},
         "target_s": TARGET_S,
         "meets_target": garrt_s < TARGET_S,
+        "accuracy_all_positions": full,
         "accuracy_subset": {
             "subset_positions": EXACT_SUBSET,
             "nodes": int(exact.size),
@@ -265,6 +301,9 @@ def main() -> int:
     for name in ("garrt", "kdepy_naive_metres", "kdepy_bandwidth_units"):
         print(f"{name:<24}{seconds[name]:>9.3f}{seconds[name] / seconds['garrt']:>9.2f}"
               f"{acc[name]['max_abs_error_of_max']:>10.4f}{acc[name]['far_tail_ratio_median']:>12.3g}")  # fmt: skip
+    full = methods["accuracy_all_positions"]
+    print(f"garrt, all {full['positions']:,} positions at {full['nodes']} nodes: max error "
+          f"{full['max_abs_error_of_max']:.4%} of the maximum")  # fmt: skip
     s = results["scaling"]
     print(
         f"scaling: {s['ns_per_position']:.1f} ns/position + {s['fixed_s']:.3f} s (residual {s['max_relative_residual']:.1%})"

@@ -83,7 +83,15 @@ def make(out_dir: Path = FIGURES_DIR) -> dict:
         "scaling": result["scaling"],
         "kde_methods": {
             k: result["kde_methods"][k]
-            for k in ("positions", "grid", "bandwidth_m", "seconds_best_of_3", "speedup_vs_kdepy")
+            for k in (
+                "positions",
+                "grid",
+                "bandwidth_m",
+                "seconds_best_of_3",
+                "speedup_vs_kdepy",
+                "accuracy_all_positions",
+                "accuracy_subset",
+            )
         },  # fmt: skip
         "grid_scaling": grids,
         "nmea": result["nmea"],

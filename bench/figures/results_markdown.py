@@ -275,6 +275,21 @@ def planner_section(fig: dict) -> str:
     return text
 
 
+def _kde_accuracy(methods: dict) -> str:
+    """Error against the exact KDE: of the full grid at chosen nodes, and of each method on a subset."""
+    full, subset = methods.get("accuracy_all_positions"), methods.get("accuracy_subset")
+    if not full or not subset:
+        return ""
+    errors = ", ".join(f"{name} {100 * a['max_abs_error_of_max']:.2f} %" for name, a in subset.items()
+                       if isinstance(a, dict))  # fmt: skip
+    return (
+        f"Error against the exact KDE, as a share of the maximum: GARRT's grid of all {full['positions']:,} "
+        f"positions at {full['nodes']} nodes (its highest and random ones) {100 * full['max_abs_error_of_max']:.3f} % "
+        f"at most; on a {subset['subset_positions']:,}-position subset at {subset['nodes']:,} nodes, where "
+        f"each position's binning error weighs more: {errors}.\n\n"
+    )
+
+
 def kde_section(fig: dict) -> str:
     text = "## KDE and AIS decoding\n\n"
     if _missing(fig):
@@ -291,7 +306,8 @@ def kde_section(fig: dict) -> str:
     text += (
         f"{k['positions']:,} positions, h = {k['bandwidth_m']:g} m, best of 3: {methods} "
         f"(GARRT {k['speedup_vs_kdepy']['bandwidth_units']:.1f}x faster than KDEpy in bandwidth units).\n\n"
-        f"KDE time vs grid size, measured by `fig7_density.py` in this run (CPU time, {g['positions']:,} uniform positions, "
+        + _kde_accuracy(k)
+        + f"KDE time vs grid size, measured by `fig7_density.py` in this run (CPU time, {g['positions']:,} uniform positions, "
         f"h = {g['bandwidth_m']:g} m, cells of {g['resolution_m']:g} m, best of 3): "
         + ", ".join(f"{side}² {t:.3f} s" for side, t in zip(g["sides"], g["seconds_best"], strict=True))
         + f" ({g['ns_per_cell_at_largest']:.0f} ns per cell at the largest).\n\n"
