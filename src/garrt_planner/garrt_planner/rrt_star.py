@@ -31,6 +31,9 @@ TRIANGULATION_SAMPLE_S = 0.07e-6  # area-weighted triangle + barycentric draw
 POINT_IN_WATER_TEST_S = 0.5e-6  # vectorised shapely.contains_xy per point
 BRUTE_FORCE_NODES = 256  # below this many nodes a numpy scan beats the grid's rings
 NEAREST_RINGS = 1  # grid rings searched before falling back to a full scan
+# A new node this many steps from the goal tries a direct leg to it: a turn onto the goal needs a leg
+# long enough for its wheel-over, which nodes within one step rarely have.
+GOAL_REACH_STEPS = 3.0
 
 
 def rrt_star_gamma(area_m2: float) -> float:
@@ -385,7 +388,7 @@ class RRTStar:
             near = np.append(near, self.goal_index)
             edge = np.append(edge, self.cost.edge_costs(new_point, self.goal))
         self._rewire(new, near, edge)
-        if self.goal_index < 0 and to_goal <= step:
+        if self.goal_index < 0 and to_goal <= GOAL_REACH_STEPS * step:
             self.goal_index, _ = self._insert_best(self.goal, np.union1d(self._near(self.goal, step), [new]))
         return new
 
