@@ -183,3 +183,20 @@ def test_a_caller_deadline_ends_the_search_before_its_own_budget(area):
                      SearchParameters(time_budget_s=30.0, max_iterations=None))  # fmt: skip
     result = search.run(deadline=time.perf_counter() + 0.2)
     assert 0.2 <= result.planning_time_s < 1.0  # far from the 30 s budget, whatever the machine's load
+
+
+def test_a_new_node_within_three_steps_of_the_goal_takes_a_direct_leg_to_it():
+    import shapely
+    from planner_fixtures import FRAME
+
+    from garrt_enc.navigable_area import NavigableArea
+    from garrt_planner.feasibility import Feasibility
+    from garrt_planner.rrt_star import RRTStar, SearchParameters
+
+    water = NavigableArea.from_geometry(shapely.box(-2000, -2000, 2000, 3000), FRAME, draught_m=9.0)
+    own = own_ship(east=0.0, north=0.0, course_deg=0.0)
+    search = RRTStar(Feasibility(water, own), PathCost(0.0, 1.0), water.triangulation_sampler(), (0.0, 800.0),
+                     SearchParameters(step_m=300.0))  # fmt: skip
+    new = search._extend(np.array([0.0, 300.0]), 0)
+    assert new > 0 and search.goal_index > new  # 500 m from the goal: joined to it at once
+    assert search.parent[search.goal_index] == new
