@@ -39,7 +39,7 @@ class Status(IntEnum):
 
 SAMPLERS = ("triangulation", "rejection")
 DEFAULT_DOMAIN_MARGIN_M = 50.0
-SHORTENING_SHARE = 0.05  # of the time budget, after the search
+SHORTENING_SHARE = 0.05  # the last part of the time budget, kept for shortening the path
 
 
 @dataclass(frozen=True)
@@ -132,8 +132,9 @@ def plan(problem: PlanningProblem, params: PlannerParameters = PlannerParameters
     """Plan an evasive path (or say why there is none); planning_time_s is the wall time of it all."""
     start = time.perf_counter()
     budget = params.search.time_budget_s
-    # Set-up and search end at the budget; shortening the path may use a further SHORTENING_SHARE of it.
-    deadlines = (start + budget, start + budget * (1.0 + SHORTENING_SHARE)) if budget else (None, None)
+    # Set-up and search end before the last SHORTENING_SHARE of the budget, shortening at the budget:
+    # only the final checks run past it.
+    deadlines = (start + budget * (1.0 - SHORTENING_SHARE), start + budget) if budget else (None, None)
     result = _plan(problem, params, *deadlines)
     if not result.density_used and result.status != Status.INVALID_INPUT:
         reason = "no density" if problem.density is None else "w1 = 0"

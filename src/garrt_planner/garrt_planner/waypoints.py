@@ -37,9 +37,15 @@ def shorten(
     Past `deadline` (a time.perf_counter() value) it stops: the path so far is feasible.
     """
     path = np.asarray(points, float)
+
+    def in_time() -> bool:
+        return deadline is None or time.perf_counter() < deadline
+
     i = 0
-    while i < len(path) - 2 and (deadline is None or time.perf_counter() < deadline):
+    while i < len(path) - 2 and in_time():
         for j in range(len(path) - 1, i + 1, -1):
+            if not in_time():  # one pass over j costs tens of milliseconds on a long path
+                return path
             replaced = cost.path_cost(path[i : j + 1])
             direct = float(cost.edge_costs(path[i], path[j])[0])
             if direct > replaced or not feasibility.in_water(path[i], path[j])[0]:
