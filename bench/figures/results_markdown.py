@@ -280,8 +280,8 @@ def _kde_accuracy(methods: dict) -> str:
     full, subset = methods.get("accuracy_all_positions"), methods.get("accuracy_subset")
     if not full or not subset:
         return ""
-    errors = ", ".join(f"{name} {100 * a['max_abs_error_of_max']:.2f} %" for name, a in subset.items()
-                       if isinstance(a, dict))  # fmt: skip
+    errors = ", ".join(f"{name} {100 * subset[name]['max_abs_error_of_max']:.2f} %"
+                       for name in methods["seconds_best_of_3"])  # fmt: skip
     return (
         f"Error against the exact KDE, as a share of the maximum: GARRT's grid of all {full['positions']:,} "
         f"positions at {full['nodes']} nodes (its highest and random ones) {100 * full['max_abs_error_of_max']:.3f} % "

@@ -38,13 +38,11 @@ def shorten(
     """
     path = np.asarray(points, float)
 
-    def in_time() -> bool:
-        return deadline is None or time.perf_counter() < deadline
-
     i = 0
-    while i < len(path) - 2 and in_time():
+    while i < len(path) - 2:
         for j in range(len(path) - 1, i + 1, -1):
-            if not in_time():  # one pass over j costs tens of milliseconds on a long path
+            # checked per shortcut: one pass over j costs tens of milliseconds on a long path
+            if deadline is not None and time.perf_counter() >= deadline:
                 return path
             replaced = cost.path_cost(path[i : j + 1])
             direct = float(cost.edge_costs(path[i], path[j])[0])
