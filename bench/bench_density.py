@@ -34,8 +34,8 @@ from scipy import linalg  # noqa: E402
 from scipy.stats import gaussian_kde  # noqa: E402
 
 from garrt_ais_sim.ais_nmea import read_nmea  # noqa: E402
-from garrt_planner.density import DensityParams, GridSpec, build_density_grid_from_files, kde_grid  # noqa: E402
-from garrt_planner.density_dask import build_density_grids_dask  # noqa: E402
+from garrt_planner.density.build import DensityParams, GridSpec, build_density_grid_from_files, kde_grid  # noqa: E402
+from garrt_planner.density.dask_engine import build_density_grids_dask  # noqa: E402
 
 DATA = Path(os.environ.get("GARRT_SHARED_DATA", REPO.parent / "shared" / "data"))
 DMA_SAMPLE = DATA / "ais/dma_ais-sample_20131112_1200-1205.nmea.gz"

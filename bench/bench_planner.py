@@ -32,11 +32,11 @@ import shapely  # noqa: E402
 
 from garrt_enc.area_builder import build_navigable_area  # noqa: E402
 from garrt_enc.chart_reader import read_charts  # noqa: E402
-from garrt_planner.density_grid import DensityGrid  # noqa: E402
-from garrt_planner.exact_shortest_path import shortest_path  # noqa: E402
-from garrt_planner.kinematics import OwnShip, Vessel  # noqa: E402
-from garrt_planner.planner import PlannerParameters, PlanningProblem, plan  # noqa: E402
-from garrt_planner.rrt_star import SearchParameters  # noqa: E402
+from garrt_planner.density.grid import DensityGrid  # noqa: E402
+from garrt_planner.encounter.kinematics import OwnShip, Vessel  # noqa: E402
+from garrt_planner.planning.planner import PlannerParameters, PlanningProblem, plan  # noqa: E402
+from garrt_planner.search.exact_shortest_path import shortest_path  # noqa: E402
+from garrt_planner.search.rrt_star import SearchParameters  # noqa: E402
 
 CELL = (
     Path(os.environ.get("GARRT_SHARED_DATA", REPO.parent / "shared" / "data")) / "enc/US4MD81M/US4MD81M.000"

@@ -3,7 +3,7 @@
 Each query: a draught class, a start and a goal drawn uniformly in the water navigable for it
 (3-12 km apart), a random own course, and 0-3 targets (some placed on the straight line ahead and
 coming the other way or crossing, so that they are at risk). The plan is made on the SIMPLIFIED area
-and verified against the UNSIMPLIFIED area of the same chart (garrt_planner.verify.verify_points:
+and verified against the UNSIMPLIFIED area of the same chart (garrt_planner.planning.verify.verify_points:
 legs in water at least draught + clearance deep, never in a target's domain, COLREGs side, turns).
 Writes bench/results/verify.json (counts by status, violations, planning-time percentiles, time).
 
@@ -28,10 +28,10 @@ REPO = Path(__file__).resolve().parents[1]
 for _package in ("garrt_enc", "garrt_ais_sim", "garrt_planner"):
     sys.path.insert(0, str(REPO / "src" / _package))
 
-from garrt_planner.kinematics import OwnShip, Vessel  # noqa: E402
-from garrt_planner.planner import PlannerParameters, PlanningProblem, Status, plan  # noqa: E402
-from garrt_planner.rrt_star import SearchParameters  # noqa: E402
-from garrt_planner.verify import verify_points  # noqa: E402
+from garrt_planner.encounter.kinematics import OwnShip, Vessel  # noqa: E402
+from garrt_planner.planning.planner import PlannerParameters, PlanningProblem, Status, plan  # noqa: E402
+from garrt_planner.planning.verify import verify_points  # noqa: E402
+from garrt_planner.search.rrt_star import SearchParameters  # noqa: E402
 
 CELL = (
     Path(os.environ.get("GARRT_SHARED_DATA", REPO.parent / "shared" / "data")) / "enc/US4MD81M/US4MD81M.000"

@@ -14,7 +14,7 @@ from garrt_enc.area_builder import build_navigable_area
 from garrt_enc.chart_plot import plot_chart_stages
 from garrt_enc.chart_reader import read_charts
 from garrt_enc.geofilter import geofilter_polygon
-from garrt_planner.scenario import chart_paths, load_scenario
+from garrt_planner.planning.scenario import chart_paths, load_scenario
 
 
 def make(out_dir: Path = FIGURES_DIR) -> dict:

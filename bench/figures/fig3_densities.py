@@ -17,8 +17,8 @@ from figure_inputs import CELL, DANISH_AIS, FIGURES_DIR, checked_png, chesapeake
 
 from garrt_ais_sim.ais_readers import read_ais
 from garrt_enc.chart_reader import read_charts
-from garrt_planner.density import DensityParams, build_density_grid, filter_records, frame_for
-from garrt_planner.density_plot import plot_draught_densities
+from garrt_planner.density.build import DensityParams, build_density_grid, filter_records, frame_for
+from garrt_planner.density.plot import plot_draught_densities
 
 DRAUGHTS_M = (0.0, 5.0, 9.5)
 CHART_BOX = (-76.55, 38.40, -76.10, 38.95)  # the bay from Cove Point to Hackett Point (lon/lat)

@@ -2,7 +2,7 @@
 
 Each scenario of config/ is planned as `garrt plan` plans it, with the density of the traffic that
 `garrt traffic` generated on the chart (vessels at least as deep as the own ship), once with the
-scenario's weights and once with w1 = 0; both plans are checked by garrt_planner.verify.
+scenario's weights and once with w1 = 0; both plans are checked by garrt_planner.planning.verify.
 """
 
 from __future__ import annotations
@@ -14,10 +14,10 @@ from pathlib import Path
 import numpy as np
 from figure_inputs import FIGURES_DIR, SCENARIOS, checked_png, chesapeake_traffic, progress
 
-from garrt_planner.plan_cli import plan_json
-from garrt_planner.plan_plot import plot_plan
-from garrt_planner.planner import plan
-from garrt_planner.scenario import (
+from garrt_planner.cli.plan import plan_json
+from garrt_planner.planning.planner import plan
+from garrt_planner.planning.plot import plot_plan
+from garrt_planner.planning.scenario import (
     DENSITY_DEFAULTS,
     build_problem,
     load_area,
@@ -25,7 +25,7 @@ from garrt_planner.scenario import (
     load_scenario,
     planner_parameters,
 )
-from garrt_planner.verify import verify_plan
+from garrt_planner.planning.verify import verify_plan
 
 F_SAMPLE_SPACING_M = 10.0  # the density is read along each path at this spacing
 # An iteration cap without a time budget makes each plan the same on every run (fixed seed); the

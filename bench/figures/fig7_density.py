@@ -15,7 +15,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from figure_inputs import FIGURES_DIR, checked_png, load_result, progress  # noqa: E402
 
-from garrt_planner.density import GridSpec, kde_grid  # noqa: E402
+from garrt_planner.density.build import GridSpec, kde_grid  # noqa: E402
 
 GRID_SIDES = (256, 512, 1024, 2048)  # cells per side of the square grid
 GRID_POSITIONS = 1_000_000

@@ -158,7 +158,7 @@ def encounter_section(fig: dict) -> str:
         f"\nEach scenario of `config/` planned with the density of the generated traffic of vessels at "
         f"least as deep as the own ship ({any_e['density_positions']:,} positions), {any_e['iterations']:,} "
         "iterations per plan and no time budget, so that each plan is the same on every run (the last rows: "
-        f"the weighted plan with the scenarios' own budget of {any_e['scenario_time_budget_s']:g} s); each plan checked by `garrt_planner.verify` against the unsimplified chart and the "
+        f"the weighted plan with the scenarios' own budget of {any_e['scenario_time_budget_s']:g} s); each plan checked by `garrt_planner.planning.verify` against the unsimplified chart and the "
         "targets' motion. Mean F: the normalised density averaged along the path.\n\n"
     )
     text += _table(["scenario", "weights", "status", "length [km]", "cost", "mean F", "iterations", "time [s]",

@@ -23,8 +23,8 @@ setup(
     entry_points={
         "console_scripts": [
             "garrt = garrt_planner.cli:main",
-            "density_node = garrt_planner.density_node:main",
-            "planner_node = garrt_planner.planner_node:main",
+            "density_node = garrt_planner.nodes.density_node:main",
+            "planner_node = garrt_planner.nodes.planner_node:main",
         ],
     },
 )

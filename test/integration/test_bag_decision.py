@@ -12,8 +12,8 @@ import pytest
 from data_paths import shared_data
 from garrt_enc.local_frame import LocalFrame
 from garrt_msgs.msg import AisReport, NavigableArea, VesselState, WaypointSequence
-from garrt_planner.scenario import load_scenario
-from garrt_planner.scenario_parameters import enc_map_parameters, planner_parameters
+from garrt_planner.bridge.suite_setup import enc_map_parameters, planner_parameters
+from garrt_planner.planning.scenario import load_scenario
 from ros_harness import LATCHED, REPO
 
 pytestmark = pytest.mark.integration

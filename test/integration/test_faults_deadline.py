@@ -19,7 +19,7 @@ DEADLINE_FACTOR = 1.10
 
 @pytest.fixture(scope="module")
 def problems():
-    from garrt_planner.scenario import build_problem, load_area, load_scenario
+    from garrt_planner.planning.scenario import build_problem, load_area, load_scenario
 
     shared_data("enc/US4MD81M/US4MD81M.000")
     out = []
@@ -30,8 +30,8 @@ def problems():
 
 
 def test_p99_planning_time_is_within_the_budget_plus_ten_percent(problems):
-    from garrt_planner.planner import Status, plan
-    from garrt_planner.scenario import planner_parameters
+    from garrt_planner.planning.planner import Status, plan
+    from garrt_planner.planning.scenario import planner_parameters
 
     times, budgets = [], set()
     for scenario, problem in problems:

@@ -20,7 +20,7 @@ NO_DENSITY = "no density: w1 has no effect"
 
 
 def load(name: str = "synthetic_head_on"):
-    from garrt_planner.scenario import load_scenario
+    from garrt_planner.planning.scenario import load_scenario
 
     return load_scenario(CONFIG / f"{name}.yaml")
 
@@ -36,7 +36,7 @@ def state(vessel, frame, mmsi: int) -> VesselState:
 
 def start_nodes(launch, scenario, **planner_overrides):
     """enc_map_node and planner_node for a scenario; returns (map process, planner process)."""
-    from garrt_planner.scenario_parameters import enc_map_parameters, planner_parameters
+    from garrt_planner.bridge.suite_setup import enc_map_parameters, planner_parameters
 
     chart = launch("garrt_enc", "enc_map_node", parameters=enc_map_parameters(scenario))
     parameters = {**planner_parameters(scenario), "assess_period_s": 0.25, **planner_overrides}
@@ -99,7 +99,7 @@ def test_map_node_restart_keeps_the_last_area_and_planning_resumes(launch, probe
     during = traffic.until(success, after_ns=stopped)
     assert during.encounter == WaypointSequence.HEAD_ON and during.waypoints
 
-    from garrt_planner.scenario_parameters import enc_map_parameters
+    from garrt_planner.bridge.suite_setup import enc_map_parameters
 
     restarted_at = traffic.now_ns()
     launch("garrt_enc", "enc_map_node", parameters=enc_map_parameters(scenario))

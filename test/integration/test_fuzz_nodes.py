@@ -235,7 +235,7 @@ def test_planner_node_survives_message_fuzzing(launch, probe):
 
 
 def test_density_node_survives_request_fuzzing(launch, probe, tmp_path):
-    from garrt_planner.density_grid import DensityGrid as Grid
+    from garrt_planner.density.grid import DensityGrid as Grid
 
     grid_path = tmp_path / "grid.npz"
     values = np.exp(-(np.linspace(-2, 2, 40)[None, :] ** 2)) * np.ones((30, 1))
@@ -267,7 +267,7 @@ def test_density_node_survives_request_fuzzing(launch, probe, tmp_path):
 
 def test_enc_map_node_survives_parameter_fuzzing(launch, probe):
     scenario = load()
-    from garrt_planner.scenario_parameters import enc_map_parameters
+    from garrt_planner.bridge.suite_setup import enc_map_parameters
 
     chart = launch("garrt_enc", "enc_map_node", parameters=enc_map_parameters(scenario))
     first = probe.wait_for_message(NavigableArea, "navigable_area", timeout_s=60)

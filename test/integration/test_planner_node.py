@@ -22,7 +22,7 @@ PLAN_DEADLINE_S = 30.0
 
 def _scenario(name: str):
     from garrt_enc.area_message import from_message
-    from garrt_planner.scenario import load_scenario
+    from garrt_planner.planning.scenario import load_scenario
 
     shared_data("enc/US4MD81M/US4MD81M.000")
     return load_scenario(CONFIG / f"{name}.yaml"), from_message
@@ -44,7 +44,7 @@ def _state(vessel, frame, mmsi: int) -> VesselState:
 
 
 def _start(launch, probe, scenario, **planner_overrides):
-    from garrt_planner.scenario_parameters import enc_map_parameters, planner_parameters
+    from garrt_planner.bridge.suite_setup import enc_map_parameters, planner_parameters
 
     launch("garrt_enc", "enc_map_node", parameters=enc_map_parameters(scenario))
     planner = launch(

@@ -9,11 +9,11 @@ import shapely
 
 from garrt_enc.local_frame import LocalFrame
 from garrt_enc.navigable_area import NavigableArea
-from garrt_planner.density_grid import DensityGrid
-from garrt_planner.kinematics import OwnShip, Vessel
-from garrt_planner.planner import PlannerParameters, PlanningProblem
-from garrt_planner.rrt_star import SearchParameters
-from garrt_planner.verify import verify_points
+from garrt_planner.density.grid import DensityGrid
+from garrt_planner.encounter.kinematics import OwnShip, Vessel
+from garrt_planner.planning.planner import PlannerParameters, PlanningProblem
+from garrt_planner.planning.verify import verify_points
+from garrt_planner.search.rrt_star import SearchParameters
 
 FRAME = LocalFrame(55.5, 10.5)
 KNOT = 1852.0 / 3600.0

@@ -20,12 +20,14 @@ ROS_MODULES = {
     "rosgraph_msgs",
     "builtin_interfaces",
     "garrt_msgs",
+    "lifecycle_msgs",
+    "action_msgs",
 }
 
 
 def _modules():
     for package in ("garrt_enc", "garrt_ais_sim", "garrt_planner"):
-        yield from sorted((SRC / package / package).glob("*.py"))
+        yield from sorted((SRC / package / package).rglob("*.py"))
 
 
 def _imported(tree: ast.AST) -> set[str]:
@@ -38,22 +40,64 @@ def _imported(tree: ast.AST) -> set[str]:
     return names
 
 
-def _is_ros_side(path: Path, tree: ast.AST) -> bool:
-    """Nodes and the modules that translate for them (messages, markers, runtime) may use ROS."""
-    return any(name.split(".")[0] in ROS_MODULES for name in _imported(tree))
+# The modules allowed to use ROS: nodes and what translates for them. Every other module of the
+# packages is a ROS-free core; a new ROS-side module must be named here, on purpose.
+ROS_SIDE = {
+    "garrt_enc": {
+        "enc_map_node",
+        "area_message",
+        "area_markers",
+        "ros_parameters",
+        "ros_runtime",
+        "ros_status",
+    },
+    "garrt_ais_sim": {"own_ship_node", "traffic_node", "bag_player_node", "bag_recorder", "sim_messages"},
+    "garrt_planner": {"nodes/*", "bridge/runner"},
+}
 
 
-CORES = [p for p in _modules() if not _is_ros_side(p, ast.parse(p.read_text()))]
+def _is_ros_side(path: Path) -> bool:
+    package = path.relative_to(SRC).parts[0]
+    module = path.relative_to(SRC / package / package).with_suffix("").as_posix()
+    return any(
+        module == name or (name.endswith("/*") and module.startswith(name[:-1])) for name in ROS_SIDE[package]
+    )
 
 
-@pytest.mark.parametrize("path", CORES, ids=lambda p: f"{p.parent.name}/{p.name}")
+def _ros_side_modules() -> set[str]:
+    return {
+        ".".join(p.relative_to(SRC / p.relative_to(SRC).parts[0]).with_suffix("").parts)
+        for p in _modules()
+        if _is_ros_side(p)
+    }
+
+
+CORES = [p for p in _modules() if not _is_ros_side(p)]
+
+
+@pytest.mark.parametrize("path", CORES, ids=lambda p: p.relative_to(SRC).as_posix())
+def test_core_modules_import_no_ros(path):
+    tree = ast.parse(path.read_text())
+    ros = sorted(name for name in _imported(tree) if name.split(".")[0] in ROS_MODULES)
+    # a command may start ROS-side work when it runs (`garrt sim`, `garrt bag record`): imports inside
+    # functions may name ROS-side modules, the module's own top level may not
+    top_level = _imported(
+        ast.Module(body=[n for n in tree.body if isinstance(n, ast.Import | ast.ImportFrom)])
+    )
+    ros_side = sorted(top_level & _ros_side_modules())
+    assert not ros and not ros_side, (
+        f"{path.name} (a ROS-free core) imports ROS {ros} or ROS-side modules {ros_side}"
+    )
+
+
+@pytest.mark.parametrize("path", CORES, ids=lambda p: p.relative_to(SRC).as_posix())
 def test_core_modules_import_no_node_module(path):
     tree = ast.parse(path.read_text())
     nodes = sorted(name for name in _imported(tree) if name.endswith("_node"))
     assert not nodes, f"{path.name} (a ROS-free core) imports node modules {nodes}"
 
 
-@pytest.mark.parametrize("path", CORES, ids=lambda p: f"{p.parent.name}/{p.name}")
+@pytest.mark.parametrize("path", CORES, ids=lambda p: p.relative_to(SRC).as_posix())
 def test_public_functions_of_core_modules_have_type_hints(path):
     tree = ast.parse(path.read_text())
     missing = []

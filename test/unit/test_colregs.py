@@ -9,9 +9,14 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from garrt_planner.colregs import ColregsParameters, Encounter, SideRule, assess, classify
-from garrt_planner.kinematics import TargetSet, Vessel, cpa_tcpa
-from garrt_planner.target_domain import domain_semi_axes, edges_enter_domains, points_in_domains, semi_axes_of
+from garrt_planner.encounter.colregs import ColregsParameters, Encounter, SideRule, assess, classify
+from garrt_planner.encounter.kinematics import TargetSet, Vessel, cpa_tcpa
+from garrt_planner.encounter.target_domain import (
+    domain_semi_axes,
+    edges_enter_domains,
+    points_in_domains,
+    semi_axes_of,
+)
 
 OWN = Vessel(0.0, 0.0, 0.0, 6.0, 180.0)  # northbound at 6 m/s
 

@@ -9,7 +9,7 @@ import pytest
 
 from data_paths import shared_data
 from garrt_planner.cli import main
-from garrt_planner.density_grid import DensityGrid
+from garrt_planner.density.grid import DensityGrid
 
 DMA_SAMPLE = "ais/dma_ais-sample_20131112_1200-1205.nmea.gz"
 DANISH_WATERS = ["9", "54", "13", "58"]

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from garrt_enc.errors import InputError
-from garrt_planner.density_grid import DensityGrid
+from garrt_planner.density.grid import DensityGrid
 
 
 def _grid(

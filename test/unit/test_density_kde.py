@@ -13,17 +13,18 @@ from garrt_ais_sim.ais_readers import read_ais
 from garrt_ais_sim.ais_records import KNOT_M_S, AisRecords
 from garrt_enc.errors import InputError
 from garrt_enc.local_frame import LocalFrame
-from garrt_planner.density import (
+from garrt_planner.density.build import (
     DIRECT_KERNEL_TAPS,
     DensityParams,
     GridSpec,
     build_density_grid,
+    cached_density_grid,
     filter_records,
     kde_grid,
     select_bandwidth,
     smooth,
 )
-from garrt_planner.density_grid import DensityGrid, cached_density_grid
+from garrt_planner.density.grid import DensityGrid
 
 DMA_SAMPLE = "ais/dma_ais-sample_20131112_1200-1205.nmea.gz"
 GREAT_BELT = (10.6, 55.0, 11.3, 55.7)  # lon_min, lat_min, lon_max, lat_max

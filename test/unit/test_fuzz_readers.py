@@ -20,7 +20,7 @@ from data_paths import shared_data
 from garrt_ais_sim.ais_readers import read_ais
 from garrt_enc.chart_reader import read_charts
 from garrt_enc.errors import InputError
-from garrt_planner.scenario import load_scenario
+from garrt_planner.planning.scenario import load_scenario
 
 LONG = os.environ.get("GARRT_LONG_FUZZ") == "1"
 REPO = Path(__file__).resolve().parents[2]

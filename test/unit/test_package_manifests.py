@@ -33,7 +33,7 @@ ROSDEP_KEYS = {
 
 def _imports(package: str) -> set[str]:
     names = set()
-    for path in (SRC / package / package).glob("*.py"):
+    for path in (SRC / package / package).rglob("*.py"):
         for node in ast.walk(ast.parse(path.read_text())):
             if isinstance(node, ast.Import):
                 names.update(alias.name.split(".")[0] for alias in node.names)

@@ -11,10 +11,10 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from data_paths import shared_data
-from garrt_planner.kinematics import OwnShip, Vessel
-from garrt_planner.planner import PlannerParameters, PlanningProblem, Status, plan
-from garrt_planner.rrt_star import SearchParameters
-from garrt_planner.verify import verify_points
+from garrt_planner.encounter.kinematics import OwnShip, Vessel
+from garrt_planner.planning.planner import PlannerParameters, PlanningProblem, Status, plan
+from garrt_planner.planning.verify import verify_points
+from garrt_planner.search.rrt_star import SearchParameters
 
 GEOFILTER = (-76.50, 38.60, -76.38, 38.84)
 

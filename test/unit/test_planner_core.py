@@ -6,9 +6,9 @@ import numpy as np
 import pytest
 from planner_fixtures import assert_verified, channel_area, lane_density, own_ship, params, problem, target
 
-from garrt_planner.cost import PathCost
-from garrt_planner.exact_shortest_path import shortest_path
-from garrt_planner.planner import Status, plan
+from garrt_planner.planning.planner import Status, plan
+from garrt_planner.search.exact_shortest_path import shortest_path
+from garrt_planner.search.objective import PathCost
 
 
 @pytest.fixture(scope="module")
@@ -126,8 +126,8 @@ def test_target_on_top_of_own_ship_gives_no_path(area):
 
 def test_nearest_and_near_queries_match_a_brute_force_scan(area):
     """NearestNode and Near (grid rings, and Near reusing NearestNode's block) against full scans."""
-    from garrt_planner.feasibility import Feasibility
-    from garrt_planner.rrt_star import RRTStar, SearchParameters
+    from garrt_planner.search.motion_validator import Feasibility
+    from garrt_planner.search.rrt_star import RRTStar, SearchParameters
 
     own = own_ship(turning_radius=0.0)
     search = RRTStar(Feasibility(area, own), PathCost(1.0, 1.0, lane_density(area, 1000.0)),
@@ -161,7 +161,7 @@ def test_rewiring_keeps_every_turn_of_the_tree_path_feasible():
     path itself (no shortcuts to hide it) must still fit every wheel-over distance."""
     import dataclasses
 
-    from garrt_planner.feasibility import legs_fit_turns
+    from garrt_planner.search.motion_validator import legs_fit_turns
 
     wide = channel_area(width=3000.0, island=False)
     prob = problem(wide, own_ship(east=1500.0, turning_radius=500.0), (1500.0, 11500.0),
@@ -175,8 +175,8 @@ def test_rewiring_keeps_every_turn_of_the_tree_path_feasible():
 def test_a_caller_deadline_ends_the_search_before_its_own_budget(area):
     import time
 
-    from garrt_planner.feasibility import Feasibility
-    from garrt_planner.rrt_star import RRTStar, SearchParameters
+    from garrt_planner.search.motion_validator import Feasibility
+    from garrt_planner.search.rrt_star import RRTStar, SearchParameters
 
     own = own_ship()
     search = RRTStar(Feasibility(area, own), PathCost(0.0, 1.0), area.triangulation_sampler(), (1000.0, 11500.0),
@@ -190,8 +190,8 @@ def test_a_new_node_within_three_steps_of_the_goal_takes_a_direct_leg_to_it():
     from planner_fixtures import FRAME
 
     from garrt_enc.navigable_area import NavigableArea
-    from garrt_planner.feasibility import Feasibility
-    from garrt_planner.rrt_star import RRTStar, SearchParameters
+    from garrt_planner.search.motion_validator import Feasibility
+    from garrt_planner.search.rrt_star import RRTStar, SearchParameters
 
     water = NavigableArea.from_geometry(shapely.box(-2000, -2000, 2000, 3000), FRAME, draught_m=9.0)
     own = own_ship(east=0.0, north=0.0, course_deg=0.0)

@@ -6,9 +6,9 @@ import numpy as np
 import pytest
 from planner_fixtures import assert_verified, channel_area, own_ship, params, problem, target
 
-from garrt_planner.colregs import Encounter
-from garrt_planner.kinematics import TargetSet
-from garrt_planner.planner import Status, plan
+from garrt_planner.encounter.colregs import Encounter
+from garrt_planner.encounter.kinematics import TargetSet
+from garrt_planner.planning.planner import Status, plan
 
 
 @pytest.fixture(scope="module")
@@ -18,7 +18,7 @@ def wide():
 
 def _body_at_passing(result, prob, k, axis):
     """The own ship's body-frame coordinates in target k's frame where it crosses the given axis."""
-    from garrt_planner.verify import _sample_path
+    from garrt_planner.planning.verify import _sample_path
 
     pos, times, _ = _sample_path(result.points, prob.own_ship.speed)
     body = TargetSet([prob.targets[k]]).body_points(pos, times)[0]
@@ -98,7 +98,7 @@ def test_stand_on_and_no_risk_keep_the_nominal_route(wide):
 
 
 def test_verifier_flags_domain_entries_and_wrong_passing_sides(wide):
-    from garrt_planner.verify import verify_points
+    from garrt_planner.planning.verify import verify_points
 
     own = own_ship(east=2000.0)
     goal = (2000.0, 11500.0)
@@ -118,8 +118,8 @@ def test_verifier_flags_domain_entries_and_wrong_passing_sides(wide):
 
 
 def test_plans_keep_the_domain_margin_beyond_the_comfort_zone(wide):
-    from garrt_planner.feasibility import Feasibility
-    from garrt_planner.planner import DEFAULT_DOMAIN_MARGIN_M
+    from garrt_planner.planning.planner import DEFAULT_DOMAIN_MARGIN_M
+    from garrt_planner.search.motion_validator import Feasibility
 
     prob = problem(
         wide,

@@ -9,13 +9,13 @@ import shapely
 
 from garrt_enc.local_frame import LocalFrame
 from garrt_enc.navigable_area import NavigableArea
-from garrt_planner.colregs import assess
-from garrt_planner.density_frame import in_frame
-from garrt_planner.density_grid import DensityGrid
-from garrt_planner.kinematics import OwnShip, Vessel
-from garrt_planner.replan_policy import ReplanParameters, ReplanPolicy, remaining_path_clear
-from garrt_planner.route_goal import goal_on_route, point_at, project_onto_route
-from garrt_planner.target_tracks import DEFAULT_LENGTH_M, TargetTracks
+from garrt_planner.density.frame import in_frame
+from garrt_planner.density.grid import DensityGrid
+from garrt_planner.encounter.colregs import assess
+from garrt_planner.encounter.kinematics import OwnShip, Vessel
+from garrt_planner.encounter.target_tracks import DEFAULT_LENGTH_M, TargetTracks
+from garrt_planner.planning.replan_policy import ReplanParameters, ReplanPolicy, remaining_path_clear
+from garrt_planner.planning.route_goal import goal_on_route, point_at, project_onto_route
 
 
 def test_tracks_dead_reckon_refuse_garbage_and_drop_stale():
@@ -89,7 +89,7 @@ def test_density_grid_is_shifted_into_the_chart_frame():
 
 
 def test_a_give_way_encounter_is_held_until_the_target_is_past():
-    from garrt_planner.colregs import Encounter, held_encounters
+    from garrt_planner.encounter.colregs import Encounter, held_encounters
 
     target = Vessel(0.0, 4000.0, math.pi, 5.0, 150.0, 11)
     own = OwnShip(0.0, 0.0, 0.0, 6.0, 150.0, 0, 8.0, 300.0)

@@ -11,7 +11,7 @@ import yaml
 from data_paths import REPO, shared_data
 from garrt_enc.errors import InputError
 from garrt_planner.cli import main
-from garrt_planner.scenario import load_scenario
+from garrt_planner.planning.scenario import load_scenario
 
 HEAD_ON = REPO / "config" / "chesapeake_head_on.yaml"
 
@@ -65,7 +65,7 @@ def test_bad_scenarios_name_the_key(tmp_path, edit, message):
         match=message.replace("(", r"\(").replace(")", r"\)").replace("[", r"\[").replace("]", r"\]"),
     ):
         scenario = load_scenario(path)
-        from garrt_planner.scenario import load_area
+        from garrt_planner.planning.scenario import load_area
 
         load_area(scenario)
 

@@ -16,7 +16,7 @@ import pytest
 import yaml
 
 from data_paths import shared_data
-from garrt_planner.density_grid import DensityGrid
+from garrt_planner.density.grid import DensityGrid
 
 REPO = Path(__file__).resolve().parents[2]
 CELL = "enc/US4MD81M/US4MD81M.000"

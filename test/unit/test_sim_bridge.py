@@ -22,10 +22,11 @@ from garrt_ais_sim.vessel_model import ManoeuvringParameters, OwnShipModel, Ship
 from garrt_enc.chart_reader import read_charts
 from garrt_enc.errors import InputError
 from garrt_enc.synthetic_chart import default_chart_path
-from garrt_planner.scenario import load_scenario
-from garrt_planner.sim_cli import prepare_report_dir
-from garrt_planner.sim_report import PlanRecord, SimRecord, depth_along, first_risk, target_pass, write_report
-from garrt_planner.sim_setup import make_setup
+from garrt_planner.bridge.record import PlanRecord, SimRecord, target_pass
+from garrt_planner.bridge.report import depth_along, first_risk, write_report
+from garrt_planner.bridge.suite_setup import make_setup
+from garrt_planner.cli.sim import prepare_report_dir
+from garrt_planner.planning.scenario import load_scenario
 
 DEMO = "config/demo.yaml"
 START_S = 1_800_000_000.0

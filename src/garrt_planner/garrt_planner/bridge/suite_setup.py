@@ -1,0 +1,221 @@
+"""What `garrt sim` starts: the node suite's parameters for one scenario (ROS-free).
+
+One map frame for every node: the origin of a ready density grid when the scenario names one (the
+grid fixes it), otherwise the midpoint of the own ship's start and the goal. The planner and the
+traffic run on the simulated clock (use_sim_time) that own_ship_node publishes at `rate` simulated
+seconds per wall second from `start_s` (the chart and density nodes publish once, on wall time); traffic_node's scenario time 0 is `start_s` too, so the own ship and the
+targets start together whatever the processes' start-up order.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from garrt_enc.errors import InputError
+from garrt_enc.local_frame import LocalFrame
+from garrt_planner.planning.scenario import DENSITY_PAD_BANDWIDTHS, Scenario, density_origin
+
+# The goal counts as reached within this many own-ship lengths (and the route's waypoints use it
+# as their acceptance radius): about the advance of a turn of a ship at its minimum turning radius.
+ARRIVAL_RADIUS_LENGTHS = 2.0
+MIN_ARRIVAL_RADIUS_M = 150.0
+# Without --duration: the nominal route's sailing time times this margin, plus a fixed allowance.
+DURATION_MARGIN = 1.6
+DURATION_ALLOWANCE_S = 300.0
+NOMOTO_TIME_CONSTANT_S = 20.0  # a typical first-order Nomoto T of a large merchant ship (Fossen 2011)
+LOOKAHEAD_LENGTHS = 3.0  # LOS lookahead of a few ship lengths
+
+
+@dataclass(frozen=True)
+class NodeLaunch:
+    package: str
+    executable: str
+    parameters: dict[str, Any]
+
+
+@dataclass(frozen=True)
+class SimSetup:
+    scenario: Scenario
+    frame: LocalFrame
+    start_s: float  # simulated POSIX time of scenario time 0
+    rate: float  # simulated seconds per wall second
+    duration_s: float  # simulated seconds at most
+    route_latlon: list[tuple[float, float]]  # the own ship's nominal route, start to goal
+    arrival_radius_m: float
+    infrastructure: list[NodeLaunch]  # the chart, density and planner nodes, started first
+    simulators: list[NodeLaunch] = field(default_factory=list)  # traffic, then the own ship (the clock)
+
+    @property
+    def goal_local(self) -> np.ndarray:
+        """(east, north) of the goal."""
+        lat, lon = self.scenario.goal
+        return np.array(self.frame.to_local(lon, lat), float)
+
+
+def route_latlon(scenario: Scenario) -> list[tuple[float, float]]:
+    """The nominal route, or the straight line from the own ship's start to the goal."""
+    if len(scenario.nominal_route) >= 2:
+        return list(scenario.nominal_route)
+    own = scenario.own_ship
+    return [(own.lat, own.lon), scenario.goal]
+
+
+def route_length_m(route: list[tuple[float, float]], frame: LocalFrame) -> float:
+    lat, lon = np.array(route).T
+    east, north = frame.to_local(lon, lat)
+    return float(np.sum(np.hypot(np.diff(east), np.diff(north))))
+
+
+def map_frame(scenario: Scenario) -> LocalFrame:
+    frame = density_origin(scenario)
+    if frame is not None:
+        return frame
+    own = scenario.own_ship
+    return LocalFrame(0.5 * (own.lat + scenario.goal[0]), 0.5 * (own.lon + scenario.goal[1]))
+
+
+def density_bbox(chart_bounds: tuple[float, float, float, float], scenario: Scenario) -> list[float]:
+    """The density region R: the chart (or its geofilter) grown by DENSITY_PAD_BANDWIDTHS bandwidths."""
+    box = list(scenario.chart.get("geofilter") or chart_bounds)
+    bandwidth_m = scenario.density["bandwidth_m"] if scenario.density else 200.0
+    pad_lat = DENSITY_PAD_BANDWIDTHS * bandwidth_m / 111_320.0
+    pad_lon = pad_lat / max(math.cos(math.radians(0.5 * (box[1] + box[3]))), 1e-6)
+    return [float(v) for v in (box[0] - pad_lon, box[1] - pad_lat, box[2] + pad_lon, box[3] + pad_lat)]
+
+
+def enc_map_parameters(scenario: Scenario) -> dict[str, Any]:
+    """enc_map_node's parameters for the scenario's chart and own draught (without the origin)."""
+    chart = scenario.chart
+    enc: dict[str, Any] = {
+        "draught_m": float(scenario.own_ship.draught_m),
+        "clearance_m": float(chart["clearance_m"]),
+        "simplify_m": float(chart["simplify_m"]),
+    }
+    if chart.get("geofilter"):
+        enc["geofilter"] = [float(v) for v in chart["geofilter"]]
+    if chart.get("synthetic"):
+        enc["synthetic"] = True
+    else:
+        enc["chart_paths"] = [str(p) for p in chart["cells"]]
+    return enc
+
+
+def density_parameters(
+    scenario: Scenario,
+    chart_bounds: tuple[float, float, float, float],
+    density_ais: list[Path] | None,
+    cache_dir: Path | None,
+) -> dict[str, Any] | None:
+    """density_node's parameters (without the origin), or None when the scenario has no density."""
+    density = scenario.density or {}
+    if not (density_ais or density):
+        return None
+    grid: dict[str, Any] = {"draught_classes": [scenario.own_ship.draught_m]}
+    if "grid" in density and not density_ais:
+        grid["grid_paths"] = [str(density["grid"])]
+    else:
+        grid["ais_paths"] = [str(p) for p in (density_ais or density["ais"])]
+        grid["bbox"] = density_bbox(chart_bounds, scenario)
+        grid["bandwidth_m"] = float(density.get("bandwidth_m", 200.0))
+        grid["resolution_m"] = float(density.get("resolution_m", 50.0))
+        if "sog_kn" in density:
+            grid["sog_min_kn"], grid["sog_max_kn"] = (float(v) for v in density["sog_kn"])
+    if cache_dir is not None:
+        grid["cache_dir"] = str(cache_dir)
+    return grid
+
+
+def planner_parameters(scenario: Scenario) -> dict[str, Any]:
+    """planner_node's parameters: the own ship, the search settings and the nominal route."""
+    own, planner = scenario.own_ship, scenario.planner
+    return {
+        "own_length_m": float(own.length_m),
+        "own_draught_m": float(own.draught_m),
+        "own_turning_radius_m": float(own.turning_radius_m),
+        "w1": float(planner["w1"]),
+        "w2": float(planner["w2"]),
+        "time_budget_s": float(planner["time_budget_s"]),
+        "max_iterations": int(planner["max_iterations"]),
+        "step_m": float(planner["step_m"]),
+        "seed": int(planner["seed"]),
+        "nominal_route_latlon": [float(v) for point in route_latlon(scenario) for v in point],
+    }
+
+
+def own_ship_parameters(
+    scenario: Scenario, route: list[tuple[float, float]], arrival_m: float
+) -> dict[str, Any]:
+    """own_ship_node's parameters: the ship model, its controller and the route it sails back to."""
+    own = scenario.own_ship
+    return {
+        "lat": own.lat,
+        "lon": own.lon,
+        "course_deg": own.course_deg,
+        "speed_kn": own.speed_kn,
+        "length_m": own.length_m,
+        "draught_m": own.draught_m,
+        "turning_radius_m": own.turning_radius_m,
+        "nomoto_time_constant_s": NOMOTO_TIME_CONSTANT_S,
+        "lookahead_m": LOOKAHEAD_LENGTHS * own.length_m,
+        "nominal_route_latlon": [float(v) for point in route for v in point],
+        "route_acceptance_radius_m": arrival_m,
+    }
+
+
+def _duration_s(scenario: Scenario, frame: LocalFrame, duration_s: float | None) -> float:
+    if duration_s is None:
+        speed = scenario.own_ship.speed_kn * 1852.0 / 3600.0
+        duration_s = (
+            DURATION_MARGIN * route_length_m(route_latlon(scenario), frame) / speed + DURATION_ALLOWANCE_S
+        )
+    if not (math.isfinite(duration_s) and duration_s > 0):
+        raise InputError(f"--duration must be a positive number of seconds, got {duration_s}")
+    return duration_s
+
+
+def make_setup(
+    scenario: Scenario,
+    *,
+    rate: float,
+    start_s: float,
+    chart_bounds: tuple[float, float, float, float],
+    density_ais: list[Path] | None = None,
+    duration_s: float | None = None,
+    cache_dir: Path | None = None,
+) -> SimSetup:
+    """The node suite for a scenario. `density_ais`: AIS files for the density (overrides the scenario's)."""
+    if not (math.isfinite(rate) and rate > 0):
+        raise InputError(f"--rate must be a positive number, got {rate}")
+    frame = map_frame(scenario)
+    duration_s = _duration_s(scenario, frame, duration_s)
+    route = route_latlon(scenario)
+    arrival = max(ARRIVAL_RADIUS_LENGTHS * scenario.own_ship.length_m, MIN_ARRIVAL_RADIUS_M)
+    origin = {"origin_lat": float(frame.origin_lat), "origin_lon": float(frame.origin_lon)}
+    sim_time = {"use_sim_time": True}
+    # The chart and density nodes publish once (latched) and need no simulated time: their timers
+    # must run before the simulated clock starts.
+    nodes = [NodeLaunch("garrt_enc", "enc_map_node", {**origin, **enc_map_parameters(scenario)})]
+    grid = density_parameters(scenario, chart_bounds, density_ais, cache_dir)
+    if grid is not None:
+        nodes.append(NodeLaunch("garrt_planner", "density_node", {**origin, **grid}))
+    nodes.append(NodeLaunch("garrt_planner", "planner_node", {**sim_time, **planner_parameters(scenario)}))
+    # traffic_node reads the raw target list of the file, routes included
+    traffic = {
+        **sim_time,
+        **origin,
+        "scenario_path": str(scenario.path.resolve()),
+        "start_time_s": start_s,
+        "seed": 1,
+    }
+    clock = {"publish_clock": True, "clock_rate": rate, "clock_start_s": start_s}
+    own_ship = {**origin, **own_ship_parameters(scenario, route, arrival), **clock}
+    simulators = [
+        NodeLaunch("garrt_ais_sim", "traffic_node", traffic),
+        NodeLaunch("garrt_ais_sim", "own_ship_node", own_ship),
+    ]
+    return SimSetup(scenario, frame, start_s, rate, duration_s, route, arrival, nodes, simulators)

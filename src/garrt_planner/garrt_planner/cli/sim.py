@@ -1,0 +1,133 @@
+"""`garrt sim SCENARIO.yaml`: the simulated bridge closing the loop with the planner, and its report.
+
+Starts enc_map_node, density_node (when there is AIS history), planner_node, traffic_node and
+own_ship_node as processes on a simulated clock running `--rate` times real time, sails the encounter
+until the own ship reaches the goal or `--duration` simulated seconds have passed, and writes the
+report directory: report.json, report.png, track.csv, targets.csv, and run/ (node parameter files
+and logs). The synthetic chart has no AIS history of its own: without a `density` section its
+historical traffic is generated (garrt_ais_sim.historical_traffic) into historical_ais.nmea.
+
+The exit code is 0 when the own ship reached the goal without entering a target's domain or water
+shallower than draught + clearance, 1 otherwise (the report is still written).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import shutil
+import time
+from pathlib import Path
+
+from garrt_enc.chart_reader import ChartData
+from garrt_enc.errors import InputError
+from garrt_enc.local_frame import LocalFrame
+from garrt_planner.bridge.report import REPORT_FILES
+from garrt_planner.planning.scenario import Scenario, chart_paths, load_scenario
+
+DEFAULT_RATE = 10.0  # simulated seconds per wall second: an encounter of 15 min in 1.5 min
+HISTORY_FILE = "historical_ais.nmea"
+RUN_DIR = "run"
+DENSITY_CACHE = "density_cache"
+OWN_ENTRIES = {*REPORT_FILES, HISTORY_FILE, RUN_DIR, DENSITY_CACHE}
+
+
+def register(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("scenario", type=Path, help="scenario YAML (docs/scenario-format.md)")
+    parser.add_argument("--duration", type=float, metavar="S",
+                        help="simulated seconds at most (default: 1.6 x the route's sailing time + 300 s)")  # fmt: skip
+    parser.add_argument("--rate", type=float, default=DEFAULT_RATE, metavar="K",
+                        help=f"simulated seconds per wall second (default {DEFAULT_RATE:g})")  # fmt: skip
+    parser.add_argument(
+        "--report", type=Path, metavar="DIR", help="report directory (default: sim-<scenario name>)"
+    )
+    parser.add_argument("--force", action="store_true",
+                        help="write into a non-empty directory (only the report's own files are replaced)")  # fmt: skip
+
+
+def prepare_report_dir(out: Path, force: bool) -> None:
+    """Refuse a non-empty directory unless it holds only an earlier `garrt sim` report, or --force."""
+    if out.exists() and not out.is_dir():
+        raise InputError(f"--report {out}: exists and is not a directory")
+    entries = {p.name for p in out.iterdir()} if out.is_dir() else set()
+    if entries and not force:
+        previous = _is_sim_report(out / "report.json") and entries <= OWN_ENTRIES
+        if not previous:
+            raise InputError(f"--report {out}: directory is not empty; choose another or pass --force")
+    if _is_sim_report(out / "report.json") and (out / RUN_DIR).is_dir():
+        shutil.rmtree(out / RUN_DIR)  # the previous run's logs and parameters, written by garrt sim
+    out.mkdir(parents=True, exist_ok=True)
+    # Marks the directory as this command's at once, so a run cut short is recognised (and replaced) next time.
+    (out / "report.json").write_text(json.dumps({"generator": "garrt sim", "stop_reason": "running"}) + "\n")
+
+
+def _is_sim_report(path: Path) -> bool:
+    try:
+        return json.loads(path.read_text()).get("generator") == "garrt sim"
+    except (OSError, ValueError, AttributeError):
+        return False
+
+
+def generate_history(chart: ChartData, scenario: Scenario, frame: LocalFrame, out: Path) -> Path:
+    """Historical AIS traffic of the chart (all draught classes) written as NMEA to `out`."""
+    from garrt_ais_sim.historical_traffic import TrafficParams, generate_traffic, write_nmea
+    from garrt_ais_sim.traffic_cli import DEFAULT_DRAUGHT_CLASSES_M
+    from garrt_enc.area_builder import build_navigable_area
+
+    areas = []
+    for draught in DEFAULT_DRAUGHT_CLASSES_M:
+        try:
+            area, _ = build_navigable_area(
+                chart, draught, geofilter=scenario.chart.get("geofilter"), simplify_m=5.0, origin=frame
+            )
+        except InputError:  # no water that deep: no vessels of that class
+            continue
+        areas.append(area)
+    result = generate_traffic(areas, TrafficParams())
+    write_nmea(result.lines, out)
+    return out
+
+
+def run(args: argparse.Namespace) -> int:
+    from garrt_enc.chart_reader import read_charts
+    from garrt_planner.bridge.report import write_report
+    from garrt_planner.bridge.runner import progress, run_simulation
+    from garrt_planner.bridge.suite_setup import make_setup, map_frame
+
+    scenario = load_scenario(args.scenario)
+    if args.rate is not None and not (math.isfinite(args.rate) and args.rate > 0):
+        raise InputError(f"--rate must be a positive number, got {args.rate}")
+    out = args.report or Path(f"sim-{scenario.name}")
+    prepare_report_dir(out, args.force)
+    progress(f"{scenario.name}: reading the chart")
+    chart = read_charts(chart_paths(scenario))
+    density_ais = None
+    if scenario.density is None and scenario.chart.get("synthetic"):
+        progress("generating the synthetic chart's historical AIS traffic")
+        density_ais = [generate_history(chart, scenario, map_frame(scenario), out / HISTORY_FILE)]
+    setup = make_setup(
+        scenario,
+        rate=args.rate,
+        start_s=float(math.floor(time.time())),
+        chart_bounds=chart.bounds,
+        density_ais=density_ais,
+        duration_s=args.duration,
+        cache_dir=(out / DENSITY_CACHE).resolve(),
+    )
+    record = run_simulation(setup, out.resolve() / RUN_DIR)
+    progress("writing the report")
+    summary = write_report(record, setup, chart, out)
+    depth = summary["depth"] or {}
+    closest = (
+        ", ".join(f"{t['mmsi']}: {t['min_distance_m']:.0f} m" for t in summary["targets"]) or "no targets"
+    )
+    progress(
+        f"{'goal reached' if summary['reached_goal'] else 'goal NOT reached'} ({summary['stop_reason']}); "
+        f"closest approach {closest}; domain entered: {'yes' if summary['entered_any_domain'] else 'no'}; "
+        f"min depth under keel {depth.get('min_depth_under_keel_m', math.nan):.1f} m; "
+        f"{summary['simulated_s']:.0f} s simulated in {summary['wall_s']:.0f} s"
+    )
+    print(f"report: {out / 'report.json'} and {out / 'report.png'}")
+    safe = summary["reached_goal"] and not summary["entered_any_domain"] and depth.get("ok", False)
+    return 0 if safe else 1

@@ -1,0 +1,424 @@
+"""Collective navigation experience: the set N_D of AIS positions and its Gaussian kernel density.
+
+N_D = {m_i : (lat_i, lon_i) in R, SOG_i in V, D_i >= D} (paper, Sec. "Collective Navigation
+Experience"). The KDE uses a Gaussian kernel with H = diag(h_n^2, h_e^2) (H = h^2 I when equal),
+bandwidths in metres in the chart's local north/east frame, computed by linear binning onto a grid
+padded by the kernel's reach followed by an FFT convolution with the kernel sampled on the grid
+and truncated at a multiple of the bandwidth (a relative cut, unlike KDEpy's absolute 1e-4 cut that
+depends on the units). The result is normalised, F = f / max f.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from collections.abc import Sequence
+from dataclasses import asdict, dataclass
+from pathlib import Path
+
+import numpy as np
+from scipy.ndimage import convolve1d
+from scipy.signal import fftconvolve
+
+from garrt_ais_sim.ais_readers import read_ais
+from garrt_ais_sim.ais_records import KNOT_M_S, AisRecords
+from garrt_enc.errors import InputError
+from garrt_enc.local_frame import LocalFrame
+from garrt_planner.density.grid import DensityGrid, inputs_key
+
+# Speed range V of the paper (0.5 kn < SOG < 50 kn): leaves out drifting buoys, moored vessels and
+# fast rescue craft.
+SOG_MIN_KN = 0.5
+SOG_MAX_KN = 50.0
+KERNEL_CUT_SIGMA = 4.5  # kernel truncated at 4.5 bandwidths: drops 7e-6 of the mass per axis
+MAX_GRID_CELLS = 4096 * 4096
+DIRECT_KERNEL_TAPS = 64  # up to this many taps per axis a direct separable convolution beats the FFT
+BANDWIDTH_SELECTORS = ("silverman", "scott", "isj")
+
+
+@dataclass(frozen=True)
+class DensityParams:
+    """Everything that determines a density grid (besides the AIS inputs)."""
+
+    bbox_deg: tuple[float, float, float, float]  # region R: lon_min, lat_min, lon_max, lat_max
+    sog_min_m_s: float = SOG_MIN_KN * KNOT_M_S
+    sog_max_m_s: float = SOG_MAX_KN * KNOT_M_S
+    min_draught_m: float = 0.0  # D: vessels at least this deep (unknown draught excluded when D > 0)
+    bandwidth_m: float | tuple[float, float] | str = 100.0  # h, (h_north, h_east) or a selector name
+    resolution_m: float = 25.0
+    origin_deg: tuple[float, float] | None = None  # (lat, lon) of the chart's frame; default bbox centre
+    grid_bounds_m: tuple[float, float, float, float] | None = None  # east/north min/max; default the bbox
+    cut_sigma: float = KERNEL_CUT_SIGMA
+
+    def __post_init__(self) -> None:
+        lon_min, lat_min, lon_max, lat_max = self.bbox_deg
+        if not (-180 <= lon_min < lon_max <= 180 and -90 < lat_min < lat_max < 90):
+            raise InputError(
+                f"bbox must be LON_MIN LAT_MIN LON_MAX LAT_MAX with min < max, got {self.bbox_deg}"
+            )
+        if not (0 <= self.sog_min_m_s < self.sog_max_m_s):
+            raise InputError(
+                f"SOG range must satisfy 0 <= min < max, got {self.sog_min_m_s}, {self.sog_max_m_s} m/s"
+            )
+        if not (self.min_draught_m >= 0 and math.isfinite(self.min_draught_m)):
+            raise InputError(f"min draught must be >= 0 m, got {self.min_draught_m}")
+        if not (self.resolution_m > 0 and math.isfinite(self.resolution_m)):
+            raise InputError(f"resolution must be > 0 m, got {self.resolution_m}")
+        if isinstance(self.bandwidth_m, str):
+            if self.bandwidth_m not in BANDWIDTH_SELECTORS:
+                raise InputError(
+                    f"bandwidth must be metres or one of {BANDWIDTH_SELECTORS}, got {self.bandwidth_m!r}"
+                )
+        elif not all(h > 0 and math.isfinite(h) for h in np.atleast_1d(self.bandwidth_m)):
+            raise InputError(f"bandwidth must be > 0 m, got {self.bandwidth_m}")
+        if not self.cut_sigma >= 3:
+            raise InputError(f"kernel cut must be >= 3 bandwidths, got {self.cut_sigma}")
+
+    def as_dict(self) -> dict:
+        return asdict(self)
+
+
+@dataclass(frozen=True)
+class GridSpec:
+    """A regular grid: cell centres at north0 + i*resolution, east0 + j*resolution."""
+
+    north0: float
+    east0: float
+    rows: int
+    cols: int
+    resolution: float
+
+    @classmethod
+    def covering(cls, bounds: tuple[float, float, float, float], resolution: float) -> GridSpec:
+        """The grid whose cell centres cover (east_min, north_min, east_max, north_max)."""
+        east_min, north_min, east_max, north_max = bounds
+        cols = int(math.ceil((east_max - east_min) / resolution)) + 1
+        rows = int(math.ceil((north_max - north_min) / resolution)) + 1
+        if rows * cols > MAX_GRID_CELLS:
+            raise InputError(
+                f"density grid of {rows} x {cols} cells at {resolution} m is too large "
+                f"(max {MAX_GRID_CELLS}); use a coarser --resolution or a smaller --bbox"
+            )
+        return cls(north_min, east_min, max(rows, 2), max(cols, 2), resolution)
+
+    def padded(self, pad_rows: int, pad_cols: int) -> GridSpec:
+        return GridSpec(
+            self.north0 - pad_rows * self.resolution,
+            self.east0 - pad_cols * self.resolution,
+            self.rows + 2 * pad_rows,
+            self.cols + 2 * pad_cols,
+            self.resolution,
+        )
+
+
+@dataclass
+class FilterResult:
+    records: AisRecords
+    counts: dict[str, int]  # positions left after each filter, in order
+
+
+def filter_records(
+    records: AisRecords,
+    bbox_deg: tuple[float, float, float, float],
+    sog_range_m_s: tuple[float, float] = (SOG_MIN_KN * KNOT_M_S, SOG_MAX_KN * KNOT_M_S),
+    min_draught_m: float = 0.0,
+) -> FilterResult:
+    """The set N_D: positions in region R (bounds included), SOG in the open range V, draught >= D.
+
+    Positions of unknown draught are kept for D = 0 and excluded (and counted) for D > 0.
+    """
+    lon_min, lat_min, lon_max, lat_max = bbox_deg
+    in_region = (
+        (records.lon >= lon_min)
+        & (records.lon <= lon_max)
+        & (records.lat >= lat_min)
+        & (records.lat <= lat_max)
+    )
+    sog_min, sog_max = sog_range_m_s
+    in_speed = in_region & (records.sog > sog_min) & (records.sog < sog_max)  # NaN SOG fails both
+    if min_draught_m > 0:
+        unknown = in_speed & np.isnan(records.draught)
+        kept = in_speed & (records.draught >= min_draught_m)
+    else:
+        unknown = np.zeros(len(records), bool)
+        kept = in_speed
+    counts = {
+        "input": len(records),
+        "in_region": int(np.count_nonzero(in_region)),
+        "in_speed_range": int(np.count_nonzero(in_speed)),
+        "unknown_draught_excluded": int(np.count_nonzero(unknown)),
+        "draught_at_least_min": int(np.count_nonzero(kept)),
+    }
+    return FilterResult(records.select(kept), counts)
+
+
+def select_bandwidth(east: np.ndarray, north: np.ndarray, method: str) -> tuple[float, float]:
+    """Data-driven (h_north, h_east) in metres for a product Gaussian kernel.
+
+    scott: h_i = sigma_i n^(-1/6) (Scott's rule, d = 2); silverman: the same with the robust scale
+    min(sigma, IQR/1.349) (in 2-D Silverman's factor (4/(d+2))^(1/(d+4)) is 1); isj: the improved
+    Sheather-Jones selector of KDEpy per axis. AIS positions come in tracks, so the points are far
+    from independent and these rules tend to smooth too little; a hand-tuned h (as in the paper) is
+    the default.
+    """
+    if len(east) < 2:
+        raise InputError(f"bandwidth selection '{method}' needs at least 2 positions, got {len(east)}")
+    result = []
+    for values in (north, east):
+        sigma = float(np.std(values, ddof=1))
+        if method == "isj":
+            from KDEpy.bw_selection import improved_sheather_jones
+
+            scale = sigma if sigma > 0 else 1.0
+            h = improved_sheather_jones((values / scale)[:, None]) * scale  # ISJ in units of sigma
+        else:
+            if method == "silverman":
+                q75, q25 = np.percentile(values, [75, 25])
+                sigma = min(sigma, (q75 - q25) / 1.349) or sigma
+            h = sigma * len(values) ** (-1.0 / 6.0)
+        if not (h > 0 and math.isfinite(h)):
+            raise InputError(f"bandwidth selection '{method}' failed: positions do not spread (h = {h})")
+        result.append(float(h))
+    return result[0], result[1]
+
+
+def linear_binning(east: np.ndarray, north: np.ndarray, spec: GridSpec) -> np.ndarray:
+    """Counts per cell centre, each point spread over its 4 surrounding centres bilinearly.
+
+    Points outside the outermost centres are dropped (callers pad the grid by the kernel's reach).
+    Cell coordinates are float32 (a 4096-cell grid still resolves 1/4000 of a cell): half the memory
+    traffic of float64, which is what this loop over millions of points is bound by. The cell index
+    is built as intp and the weights as float64, the types np.bincount works in: it would otherwise
+    copy the 1e7-long arrays to them in each of its four calls.
+    """
+    inv = 1.0 / spec.resolution
+    r = np.subtract(north, spec.north0, dtype=np.float32)
+    r *= inv
+    c = np.subtract(east, spec.east0, dtype=np.float32)
+    c *= inv
+    if len(r) and not (r.min() >= 0 and r.max() < spec.rows - 1 and c.min() >= 0 and c.max() < spec.cols - 1):
+        inside = (r >= 0) & (r < spec.rows - 1) & (c >= 0) & (c < spec.cols - 1)  # NaN is outside
+        r, c = r[inside], c[inside]
+    r0, c0 = r.astype(np.intp), c.astype(np.intp)
+    fr, fc = r - r0, c - c0  # float64
+    index = r0 * spec.cols
+    index += c0
+    size = spec.rows * spec.cols
+    # Per cell, the count and the sums of fr, fc and fr*fc of its points give all four corner weights:
+    # (0,0) gets sum (1-fr)(1-fc), (0,1) sum fc(1-fr), (1,0) sum fr(1-fc), (1,1) sum fr*fc. One
+    # unweighted and three weighted bincounts instead of four weighted ones and their weight arrays.
+    n = np.bincount(index, None, size)
+    m_r = np.bincount(index, fr, size)
+    m_c = np.bincount(index, fc, size)
+    fr *= fc
+    m_rc = np.bincount(index, fr, size)
+    counts = n - m_r - m_c + m_rc
+    counts[1:] += (m_c - m_rc)[:-1]
+    counts[spec.cols :] += (m_r - m_rc)[: -spec.cols]
+    counts[spec.cols + 1 :] += m_rc[: -spec.cols - 1]
+    return counts.reshape(spec.rows, spec.cols)
+
+
+def kernel_pad(bandwidth: tuple[float, float], resolution: float, cut_sigma: float) -> tuple[int, int]:
+    """Kernel half-widths in cells (rows, cols) for a relative cut at cut_sigma bandwidths."""
+    return tuple(int(math.ceil(cut_sigma * h / resolution)) for h in bandwidth)
+
+
+def smooth(
+    counts: np.ndarray, bandwidth: tuple[float, float], resolution: float, cut_sigma: float
+) -> np.ndarray:
+    """Convolve binned counts with the Gaussian kernel sampled on the grid (normalised to sum 1).
+
+    Linear binning moves a point at fraction f of a cell to its two neighbours, which adds a variance
+    f (1 - f) resolution^2 per axis, resolution^2 / 6 on average; the sampled kernel's variance is
+    reduced by as much so that the result has the bandwidth asked for (this halves the error at a
+    resolution of h / 2).
+
+    H is diagonal, so the kernel is the outer product of two 1-D kernels. Short ones are applied
+    directly along each axis in float32 (about half the time of a 2-D FFT at 27 taps, and each value
+    keeps its own relative precision, so far tails do not drown in FFT round-off of the peak); long
+    ones by one 2-D FFT convolution, whose cost does not grow with the kernel.
+    """
+    pad_rows, pad_cols = kernel_pad(bandwidth, resolution, cut_sigma)
+    sigma_n, sigma_e = (math.sqrt(h * h - resolution * resolution / 6.0) for h in bandwidth)
+    kernel_n = np.exp(-0.5 * (np.arange(-pad_rows, pad_rows + 1) * resolution / sigma_n) ** 2)
+    kernel_e = np.exp(-0.5 * (np.arange(-pad_cols, pad_cols + 1) * resolution / sigma_e) ** 2)
+    kernel_n, kernel_e = kernel_n / kernel_n.sum(), kernel_e / kernel_e.sum()
+    if len(kernel_n) + len(kernel_e) > 2 * DIRECT_KERNEL_TAPS:
+        return fftconvolve(counts, np.outer(kernel_n, kernel_e), mode="same")
+    along_east = convolve1d(counts.astype(np.float32), kernel_e.astype(np.float32), axis=1, mode="constant")
+    return convolve1d(along_east, kernel_n.astype(np.float32), axis=0, mode="constant")
+
+
+def padded_spec(spec: GridSpec, bandwidth: tuple[float, float], cut_sigma: float) -> GridSpec:
+    """The grid binned before smoothing: `spec` plus the kernel's reach (and one cell) on every side."""
+    pad_rows, pad_cols = kernel_pad(bandwidth, spec.resolution, cut_sigma)
+    return spec.padded(pad_rows + 1, pad_cols + 1)
+
+
+def density_from_counts(
+    counts: np.ndarray, spec: GridSpec, n: int, bandwidth: tuple[float, float], cut_sigma: float
+) -> np.ndarray:
+    """Smooth counts binned on padded_spec(spec, ...) and crop them to a density [1/m^2] on `spec`."""
+    smoothed = smooth(counts, bandwidth, spec.resolution, cut_sigma)
+    pad_rows, pad_cols = (p + 1 for p in kernel_pad(bandwidth, spec.resolution, cut_sigma))
+    inner = smoothed[pad_rows : pad_rows + spec.rows, pad_cols : pad_cols + spec.cols]
+    density = np.maximum(inner, 0.0, dtype=np.float64)  # FFT round-off can dip below 0
+    density /= max(n, 1) * spec.resolution**2
+    return density
+
+
+def kde_grid(
+    east: np.ndarray,
+    north: np.ndarray,
+    spec: GridSpec,
+    bandwidth: tuple[float, float],
+    cut_sigma: float = KERNEL_CUT_SIGMA,
+) -> np.ndarray:
+    """The Gaussian KDE f [1/m^2] on `spec`'s cell centres, H = diag(h_n^2, h_e^2).
+
+    The grid is padded by the kernel's reach so that positions just outside it still add their
+    tails inside it. Needs resolution <= bandwidth so that the sampled kernel keeps its shape.
+    """
+    counts = linear_binning(east, north, padded_spec(spec, bandwidth, cut_sigma))
+    return density_from_counts(counts, spec, len(east), bandwidth, cut_sigma)
+
+
+def frame_for(params: DensityParams) -> LocalFrame:
+    """The local frame of the grid: the chart's origin when given, else the bbox centre."""
+    if params.origin_deg is not None:
+        return LocalFrame(*params.origin_deg)
+    lon_min, lat_min, lon_max, lat_max = params.bbox_deg
+    return LocalFrame(0.5 * (lat_min + lat_max), 0.5 * (lon_min + lon_max))
+
+
+def grid_spec_for(params: DensityParams, frame: LocalFrame) -> GridSpec:
+    """The grid over params.grid_bounds_m, or over the region's outline projected into the frame."""
+    if params.grid_bounds_m is not None:
+        return GridSpec.covering(params.grid_bounds_m, params.resolution_m)
+    lon_min, lat_min, lon_max, lat_max = params.bbox_deg
+    s = np.linspace(0.0, 1.0, 33)
+    lon = np.concatenate([lon_min + s * (lon_max - lon_min), np.full(33, lon_max), lon_min + s * (lon_max - lon_min),
+                          np.full(33, lon_min)])  # fmt: skip
+    lat = np.concatenate([np.full(33, lat_min), lat_min + s * (lat_max - lat_min), np.full(33, lat_max),
+                          lat_min + s * (lat_max - lat_min)])  # fmt: skip
+    east, north = frame.to_local(lon, lat)
+    return GridSpec.covering((east.min(), north.min(), east.max(), north.max()), params.resolution_m)
+
+
+def resolve_bandwidth(params: DensityParams, east: np.ndarray, north: np.ndarray) -> tuple[float, float]:
+    if isinstance(params.bandwidth_m, str):
+        bandwidth = select_bandwidth(east, north, params.bandwidth_m)
+    else:
+        h = np.atleast_1d(np.asarray(params.bandwidth_m, float))
+        bandwidth = (float(h[0]), float(h[-1]))
+    if params.resolution_m > min(bandwidth):
+        raise InputError(
+            f"resolution {params.resolution_m} m is coarser than the bandwidth {min(bandwidth):.1f} m: "
+            "the kernel would not be resolved; use --resolution <= bandwidth"
+        )
+    return bandwidth
+
+
+def make_grid(
+    density: np.ndarray,
+    spec: GridSpec,
+    frame: LocalFrame,
+    bandwidth: tuple[float, float],
+    params: DensityParams,
+    positions: int,
+    extra: dict | None = None,
+) -> DensityGrid:
+    """Normalise f to F = f / max f and wrap it with its frame and parameters."""
+    peak = float(density.max()) if density.size else 0.0
+    if not peak > 0:
+        raise InputError("the density is zero everywhere on the grid: no position lies within reach of it")
+    metadata = {
+        "region_deg": list(params.bbox_deg),
+        "sog_range_m_s": [params.sog_min_m_s, params.sog_max_m_s],
+        "kernel": "gaussian",
+        "kernel_cut_sigma": params.cut_sigma,
+        "bandwidth_source": params.bandwidth_m if isinstance(params.bandwidth_m, str) else "fixed",
+        "peak_density_per_m2": peak,
+        **(extra or {}),
+    }
+    return DensityGrid(
+        origin_lat=frame.origin_lat,
+        origin_lon=frame.origin_lon,
+        north0=spec.north0,
+        east0=spec.east0,
+        resolution_m=spec.resolution,
+        values=(density / peak).astype(np.float32),
+        bandwidth_north_m=bandwidth[0],
+        bandwidth_east_m=bandwidth[1],
+        min_draught_m=params.min_draught_m,
+        positions=positions,
+        metadata=metadata,
+    )
+
+
+def kept_positions(
+    records: AisRecords, params: DensityParams, frame: LocalFrame
+) -> tuple[np.ndarray, np.ndarray, dict]:
+    """(east, north) in the frame of the positions in N_D, and the filter counts."""
+    kept = filter_records(
+        records, params.bbox_deg, (params.sog_min_m_s, params.sog_max_m_s), params.min_draught_m
+    )
+    east, north = frame.to_local(kept.records.lon, kept.records.lat)
+    return east, north, kept.counts
+
+
+def build_density_grid(records: AisRecords, params: DensityParams) -> tuple[DensityGrid, dict]:
+    """N_D from the records, then its normalised KDE grid. Returns (grid, report with counts, timings)."""
+    timings = {}
+    start = time.perf_counter()
+    frame = frame_for(params)
+    east, north, counts = kept_positions(records, params, frame)
+    if len(east) == 0:
+        raise InputError(
+            f"no AIS positions left after filtering (counts {counts}): check --bbox, SOG, draught"
+        )
+    timings["filter_project"] = time.perf_counter() - start
+    bandwidth = resolve_bandwidth(params, east, north)
+    spec = grid_spec_for(params, frame)
+    start = time.perf_counter()
+    density = kde_grid(east, north, spec, bandwidth, params.cut_sigma)
+    timings["kde"] = time.perf_counter() - start
+    grid = make_grid(density, spec, frame, bandwidth, params, len(east), {"kept": counts})
+    return grid, {"kept": counts, "timings_s": timings}
+
+
+def build_density_grid_from_files(
+    paths: Sequence[str | Path], params: DensityParams
+) -> tuple[DensityGrid, dict]:
+    """read_ais + build_density_grid; the report also holds the read summary."""
+    start = time.perf_counter()
+    records, summary = read_ais(paths)
+    read_s = time.perf_counter() - start
+    grid, report = build_density_grid(records, params)
+    grid.metadata["inputs_key"] = inputs_key(paths, params.as_dict())
+    report["timings_s"] = {"read": read_s, **report["timings_s"]}
+    report["summary"] = summary.as_dict()
+    return grid, report
+
+
+def cached_density_grid(
+    cache_dir: str | Path, paths: Sequence[str | Path], params: DensityParams
+) -> tuple[DensityGrid, bool]:
+    """The grid for these AIS files and DensityParams, from cache_dir when nothing changed.
+
+    Returns (grid, reused). The key covers every input file's path, size and modification time
+    and all parameters, so a changed file or parameter builds a new grid.
+    """
+    cache_dir = Path(cache_dir)
+    key = inputs_key(paths, params.as_dict())
+    path = cache_dir / f"density-{key[:24]}.npz"
+    if path.exists():
+        try:
+            return DensityGrid.load_npz(path), True
+        except InputError:
+            pass  # a damaged cache entry is rebuilt
+    grid, _ = build_density_grid_from_files(paths, params)
+    cache_dir.mkdir(parents=True, exist_ok=True)
+    grid.save_npz(path)
+    return grid, False

@@ -1,0 +1,154 @@
+"""COLREGs rules 13-15: risk of collision, encounter classification and the passing-side rules.
+
+Sectors (degrees, documented defaults, all named parameters of `ColregsParameters`):
+- Overtaking (rule 13): a vessel coming up "from a direction more than 22.5 degrees abaft the beam"
+  of the other, i.e. inside the other's 135-degree stern sector: relative bearing beyond 112.5 deg.
+  Own ship overtaking a target -> OVERTAKING (give way, either side); a target overtaking own ship
+  -> OVERTAKEN (own ship stands on, rule 17).
+- Head-on (rule 14): courses reciprocal within `reciprocal_tolerance_deg` (15) and the target
+  ahead within `head_on_bearing_deg` (15) -> HEAD_ON, pass port to port.
+- Crossing (rule 15): otherwise, target on own starboard side (relative bearing 0..112.5 deg)
+  -> CROSSING_GIVE_WAY (pass astern of it); on the port side -> CROSSING_STAND_ON.
+A target is at risk when 0 <= TCPA <= `tcpa_max_s` (1200 s) and DCPA <= `dcpa_max_m` (1 nmi).
+
+Passing-side rules are evaluated in the target's body frame (x ahead, y starboard), where the own
+ship moves on a straight line along each edge:
+- HEAD_ON: whenever the own ship crosses the target's beam line (x = 0) it is on the target's port
+  side (y < 0), so both ships have the other to port: port-to-port.
+- CROSSING_GIVE_WAY: whenever the own ship crosses the target's track line (y = 0) it is astern of
+  the target (x < 0): it never crosses ahead.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+from dataclasses import dataclass
+from enum import IntEnum
+
+import numpy as np
+
+from garrt_planner.encounter.kinematics import Vessel, bearing, cpa_tcpa, wrap_angle
+
+RULE13_ABAFT_BEAM_DEG = 112.5  # 22.5 deg abaft the beam (COLREGs rule 13(b))
+NAUTICAL_MILE_M = 1852.0
+
+
+class Encounter(IntEnum):
+    """Encounter types; values and names are the garrt_msgs/WaypointSequence constants."""
+
+    NONE = 0
+    HEAD_ON = 1
+    CROSSING_GIVE_WAY = 2
+    CROSSING_STAND_ON = 3
+    OVERTAKING = 4
+    OVERTAKEN = 5
+
+
+GIVE_WAY = (Encounter.HEAD_ON, Encounter.CROSSING_GIVE_WAY, Encounter.OVERTAKING)
+STAND_ON = (Encounter.CROSSING_STAND_ON, Encounter.OVERTAKEN)
+
+
+@dataclass(frozen=True)
+class ColregsParameters:
+    overtaking_sector_deg: float = RULE13_ABAFT_BEAM_DEG  # |relative bearing| beyond this: abaft
+    head_on_bearing_deg: float = 15.0  # target within this of own bow
+    reciprocal_tolerance_deg: float = 15.0  # |course difference - 180| within this
+    dcpa_max_m: float = NAUTICAL_MILE_M  # at risk when DCPA <= this ...
+    tcpa_max_s: float = 1200.0  # ... and 0 <= TCPA <= this
+
+
+@dataclass(frozen=True)
+class Assessment:
+    """One target as seen from the own ship at time 0."""
+
+    target: Vessel
+    encounter: Encounter  # NONE when not at risk
+    dcpa_m: float
+    tcpa_s: float
+    at_risk: bool
+
+
+def relative_bearing(observer: Vessel, other: Vessel) -> float:
+    """Bearing [rad, -pi..pi) of `other` from `observer`, relative to the observer's course."""
+    return float(
+        wrap_angle(bearing(observer.east, observer.north, other.east, other.north) - observer.course)
+    )
+
+
+def classify(own: Vessel, target: Vessel, params: ColregsParameters = ColregsParameters()) -> Encounter:
+    """The encounter type by relative bearings and course difference (risk not considered)."""
+    abaft = math.radians(params.overtaking_sector_deg)
+    bearing_of_target = relative_bearing(own, target)
+    bearing_of_own = relative_bearing(target, own)
+    if abs(bearing_of_own) > abaft and own.speed > target.speed:
+        return Encounter.OVERTAKING
+    if abs(bearing_of_target) > abaft and target.speed > own.speed:
+        return Encounter.OVERTAKEN
+    reciprocal = abs(float(wrap_angle(target.course - own.course - math.pi)))
+    if abs(bearing_of_target) <= math.radians(params.head_on_bearing_deg) and reciprocal <= math.radians(
+        params.reciprocal_tolerance_deg
+    ):
+        return Encounter.HEAD_ON
+    return Encounter.CROSSING_GIVE_WAY if bearing_of_target >= 0.0 else Encounter.CROSSING_STAND_ON
+
+
+def assess(
+    own: Vessel,
+    targets: list[Vessel],
+    params: ColregsParameters = ColregsParameters(),
+    held: Mapping[int, Encounter] | None = None,
+) -> list[Assessment]:
+    """CPA/TCPA, risk and encounter type of every target.
+
+    `held`: give-way encounters found earlier, by MMSI. Until such a target is past the closest
+    point (TCPA < 0) the own ship stays the give-way vessel, whatever its evasive course makes of the
+    target now: it keeps out of the way "until the other vessel is finally past and clear" (rule
+    8(d)). Without this, altering to starboard in a head-on makes the target look like a crossing
+    from port, and standing on would steer the own ship back towards it. A fresh give-way
+    classification (say the target turned) replaces the held one.
+    """
+    held = held or {}
+    out = []
+    for target in targets:
+        dcpa, tcpa = cpa_tcpa(own, target)
+        at_risk = 0.0 <= tcpa <= params.tcpa_max_s and dcpa <= params.dcpa_max_m
+        encounter = classify(own, target, params) if at_risk else Encounter.NONE
+        if target.mmsi in held and tcpa >= 0.0 and encounter not in GIVE_WAY:
+            encounter, at_risk = held[target.mmsi], True
+        out.append(Assessment(target, encounter, dcpa, tcpa, at_risk))
+    return out
+
+
+def held_encounters(assessments: list[Assessment]) -> dict[int, Encounter]:
+    """The give-way encounters to hold after this assessment (made with the earlier ones held):
+    passed targets (TCPA < 0) and vanished ones drop out."""
+    return {a.target.mmsi: a.encounter for a in assessments if a.encounter in GIVE_WAY and a.tcpa_s >= 0.0}
+
+
+@dataclass(frozen=True)
+class SideRule:
+    """At every crossing of body axis `crossing_axis` = 0, the other body coordinate has the sign `sign`."""
+
+    target_index: int  # into the problem's target list
+    crossing_axis: int  # 0: the target's beam line (x = 0), 1: its track line (y = 0)
+    sign: float  # required sign of the other coordinate at the crossing
+
+    def violated(self, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+        """True for each edge r(s) = A + s B (body frame, (k, 2)) crossing the line on the wrong side."""
+        k, other = self.crossing_axis, 1 - self.crossing_axis
+        moving = b[:, k] != 0.0
+        s = np.where(moving, -a[:, k] / np.where(moving, b[:, k], 1.0), -1.0)
+        crosses = moving & (s >= 0.0) & (s <= 1.0)
+        return crosses & (self.sign * (a[:, other] + s * b[:, other]) <= 0.0)
+
+
+def side_rules(assessments: list[Assessment]) -> list[SideRule]:
+    """The passing-side constraints of the give-way encounters (indices follow `assessments`)."""
+    rules = []
+    for i, a in enumerate(assessments):
+        if a.encounter == Encounter.HEAD_ON:
+            rules.append(SideRule(i, crossing_axis=0, sign=-1.0))  # on the target's port side
+        elif a.encounter == Encounter.CROSSING_GIVE_WAY:
+            rules.append(SideRule(i, crossing_axis=1, sign=-1.0))  # astern of the target
+    return rules

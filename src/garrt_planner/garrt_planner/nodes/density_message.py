@@ -1,0 +1,70 @@
+"""DensityGrid <-> garrt_msgs/DensityGrid, and its nav_msgs/OccupancyGrid picture for RViz."""
+
+from __future__ import annotations
+
+import numpy as np
+from nav_msgs.msg import OccupancyGrid
+
+from garrt_msgs.msg import DensityGrid as DensityGridMsg
+from garrt_planner.density.grid import DensityGrid
+
+MIN_RESOLUTION_M, MAX_RESOLUTION_M = 1.0, 5000.0  # the range of density_node's resolution_m parameter
+
+
+def to_message(grid: DensityGrid, stamp=None) -> DensityGridMsg:
+    msg = DensityGridMsg()
+    msg.header.frame_id = "map"
+    if stamp is not None:
+        msg.header.stamp = stamp
+    msg.origin_latitude, msg.origin_longitude = float(grid.origin_lat), float(grid.origin_lon)
+    msg.north0, msg.east0, msg.resolution = float(grid.north0), float(grid.east0), float(grid.resolution_m)
+    msg.rows, msg.cols = grid.rows, grid.cols
+    msg.values = grid.values.ravel()
+    msg.bandwidth_north, msg.bandwidth_east = float(grid.bandwidth_north_m), float(grid.bandwidth_east_m)
+    msg.min_draught = float(grid.min_draught_m)
+    msg.positions = int(grid.positions)
+    return msg
+
+
+def from_message(msg: DensityGridMsg) -> DensityGrid:
+    """Rebuild the grid; raises ValueError when the values do not fit rows x cols or are not finite."""
+    values = np.asarray(msg.values, dtype=np.float32)
+    if values.size != msg.rows * msg.cols:
+        raise ValueError(f"DensityGrid holds {values.size} values for {msg.rows} x {msg.cols} cells")
+    if not np.isfinite(values).all():
+        raise ValueError("DensityGrid values hold NaN or infinity")
+    placement = (msg.north0, msg.east0, msg.bandwidth_north, msg.bandwidth_east, msg.min_draught)
+    if not np.isfinite(placement).all():
+        raise ValueError("DensityGrid north0, east0, bandwidths or min_draught is NaN or infinite")
+    # Edge costs sample every half cell: a finer grid than density_node ever makes would stall planning.
+    if not MIN_RESOLUTION_M <= msg.resolution <= MAX_RESOLUTION_M:
+        raise ValueError(
+            f"DensityGrid resolution {msg.resolution} m outside [{MIN_RESOLUTION_M}, {MAX_RESOLUTION_M}]"
+        )
+    return DensityGrid(
+        origin_lat=msg.origin_latitude,
+        origin_lon=msg.origin_longitude,
+        north0=msg.north0,
+        east0=msg.east0,
+        resolution_m=msg.resolution,
+        values=values.reshape(msg.rows, msg.cols),
+        bandwidth_north_m=msg.bandwidth_north,
+        bandwidth_east_m=msg.bandwidth_east,
+        min_draught_m=msg.min_draught,
+        positions=int(msg.positions),
+    )
+
+
+def to_occupancy_grid(grid: DensityGrid, stamp=None) -> OccupancyGrid:
+    """The density as 0-100 "occupancy" (100 = the most sailed water), x = east, y = north."""
+    msg = OccupancyGrid()
+    msg.header.frame_id = "map"
+    if stamp is not None:
+        msg.header.stamp = stamp
+    msg.info.resolution = float(grid.resolution_m)
+    msg.info.width, msg.info.height = grid.cols, grid.rows
+    msg.info.origin.position.x = float(grid.east0 - grid.resolution_m / 2)
+    msg.info.origin.position.y = float(grid.north0 - grid.resolution_m / 2)
+    msg.info.origin.orientation.w = 1.0
+    msg.data = np.clip(np.rint(grid.values * 100.0), 0, 100).astype(np.int8).ravel().tolist()
+    return msg

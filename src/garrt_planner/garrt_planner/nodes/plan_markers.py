@@ -1,0 +1,64 @@
+"""RViz markers of a plan: the path, each waypoint's acceptance circle, the target domains now,
+and optionally the search tree. x = east, y = north (REP-103)."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from geometry_msgs.msg import Point
+from std_msgs.msg import ColorRGBA
+from visualization_msgs.msg import Marker, MarkerArray
+
+from garrt_planner.encounter.kinematics import Vessel
+from garrt_planner.encounter.target_domain import domain_polygon
+from garrt_planner.planning.planner import PlanResult
+
+PATH = ColorRGBA(r=0.9, g=0.2, b=0.1, a=1.0)
+ACCEPTANCE = ColorRGBA(r=0.9, g=0.6, b=0.1, a=0.8)
+DOMAIN = ColorRGBA(r=0.8, g=0.0, b=0.6, a=1.0)
+TREE = ColorRGBA(r=0.4, g=0.4, b=0.4, a=0.4)
+
+
+def _marker(ns: str, marker_id: int, kind: int, color: ColorRGBA, width: float, stamp) -> Marker:
+    marker = Marker(ns=ns, id=marker_id, type=kind, action=Marker.ADD, color=color)
+    marker.header.frame_id = "map"
+    marker.header.stamp = stamp
+    marker.pose.orientation.w = 1.0
+    marker.scale.x = width
+    return marker
+
+
+def _points(xy: np.ndarray) -> list[Point]:
+    return [Point(x=float(x), y=float(y)) for x, y in np.asarray(xy, float).reshape(-1, 2)]
+
+
+def _circle(east: float, north: float, radius: float, vertices: int = 36) -> np.ndarray:
+    angles = np.linspace(0.0, 2.0 * math.pi, vertices + 1)
+    return np.column_stack([east + radius * np.sin(angles), north + radius * np.cos(angles)])
+
+
+def plan_markers(result: PlanResult, targets: list[Vessel], stamp, with_tree: bool = False) -> MarkerArray:
+    markers = [Marker(action=Marker.DELETEALL)]
+    if result.points is not None and len(result.points) >= 2:
+        path = _marker("plan/path", 0, Marker.LINE_STRIP, PATH, 8.0, stamp)
+        path.points = _points(result.points)
+        markers.append(path)
+        for k, waypoint in enumerate(result.waypoints):
+            circle = _marker("plan/acceptance", k, Marker.LINE_STRIP, ACCEPTANCE, 3.0, stamp)
+            circle.points = _points(_circle(waypoint.east, waypoint.north, waypoint.acceptance_radius))
+            markers.append(circle)
+    for k, target in enumerate(targets):
+        domain = _marker("plan/target_domains", k, Marker.LINE_STRIP, DOMAIN, 4.0, stamp)
+        domain.points = _points(np.asarray(domain_polygon(target, 0.0).exterior.coords))
+        markers.append(domain)
+    search = result.search
+    if with_tree and search is not None and search.tree_positions is not None:
+        tree = _marker("plan/tree", 0, Marker.LINE_LIST, TREE, 1.5, stamp)
+        children = np.flatnonzero(search.tree_parents >= 0)
+        segments = np.stack(
+            [search.tree_positions[search.tree_parents[children]], search.tree_positions[children]], 1
+        )
+        tree.points = _points(segments.reshape(-1, 2))
+        markers.append(tree)
+    return MarkerArray(markers=markers)
