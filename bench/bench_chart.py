@@ -26,6 +26,7 @@ import shapely  # noqa: E402
 
 from garrt_enc.area_builder import build_navigable_area  # noqa: E402
 from garrt_enc.chart_reader import read_charts  # noqa: E402
+from garrt_enc.under_keel import UnderKeelClearance  # noqa: E402
 
 CELL = (
     Path(os.environ.get("GARRT_SHARED_DATA", REPO.parent / "shared" / "data")) / "enc/US4MD81M/US4MD81M.000"
@@ -59,7 +60,9 @@ def bench_read() -> tuple[object, dict]:
 def bench_configure(chart, geofilter) -> tuple[object, dict]:
     stages: dict[str, list[float]] = {}
     for _ in range(RUNS):
-        area, stats = build_navigable_area(chart, DRAUGHT_M, geofilter=geofilter, simplify_m=SIMPLIFY_M)
+        area, stats = build_navigable_area(
+            chart, UnderKeelClearance.charted_only(DRAUGHT_M), geofilter=geofilter, simplify_m=SIMPLIFY_M
+        )
         for stage, seconds in stats.timings_s.items():
             stages.setdefault(stage, []).append(seconds)
     total = [sum(values) for values in zip(*stages.values(), strict=True)]

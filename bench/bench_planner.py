@@ -32,6 +32,7 @@ import shapely  # noqa: E402
 
 from garrt_enc.area_builder import build_navigable_area  # noqa: E402
 from garrt_enc.chart_reader import read_charts  # noqa: E402
+from garrt_enc.under_keel import UnderKeelClearance  # noqa: E402
 from garrt_planner.density.grid import DensityGrid  # noqa: E402
 from garrt_planner.encounter.kinematics import OwnShip, Vessel  # noqa: E402
 from garrt_planner.planning.planner import PlannerParameters, PlanningProblem, plan  # noqa: E402
@@ -237,7 +238,9 @@ def plot(area, exact_path, result, path: Path) -> None:
 def main() -> int:
     start = time.perf_counter()
     chart = read_charts([CELL])
-    area, _ = build_navigable_area(chart, 9.5, 0.5, GEOFILTER, simplify_m=10.0)
+    area, _ = build_navigable_area(
+        chart, UnderKeelClearance.charted_only(9.5, 0.5), GEOFILTER, simplify_m=10.0
+    )
     optimum, exact_path = shortest_path(area.geometry, START, GOAL)
     progress(f"exact optimum {optimum:.1f} m (straight line {np.linalg.norm(GOAL - START):.1f} m)")
     results = {

@@ -41,12 +41,14 @@ from garrt_enc import area_builder  # noqa: E402
 from garrt_enc.area_builder import build_navigable_area  # noqa: E402
 from garrt_enc.chart_reader import read_charts  # noqa: E402
 from garrt_enc.sampling import RejectionSampler, TriangulationSampler  # noqa: E402
+from garrt_enc.under_keel import UnderKeelClearance  # noqa: E402
 
 CELL = (
     Path(os.environ.get("GARRT_SHARED_DATA", REPO.parent / "shared" / "data")) / "enc/US4MD81M/US4MD81M.000"
 )
 DRAUGHT_M = 9.5  # the deep-draught own ship of the Chesapeake scenarios (config/chesapeake_*.yaml)
 CLEARANCE_M = 0.5
+PAPER_RULE = UnderKeelClearance.charted_only(DRAUGHT_M, CLEARANCE_M)  # DRVAL1 >= D + c, as in the paper
 SIMPLIFY_M = 10.0
 # name -> (label, lon/lat box): low and higher area ratio of the water in its bounding box
 REGIONS = {
@@ -103,12 +105,12 @@ def stage_clock(name: str) -> Iterator[Callable[[], float]]:
 def configure_once(chart, box, clock_name: str) -> tuple[dict[str, dict[str, float]], object, object]:
     """Stage seconds of one configuration per scheme, and the two areas (unsimplified, simplified)."""
     with stage_clock(clock_name) as clock:
-        raw, raw_stats = build_navigable_area(chart, DRAUGHT_M, CLEARANCE_M, box, simplify_m=0.0)
+        raw, raw_stats = build_navigable_area(chart, PAPER_RULE, box, simplify_m=0.0)
         start = clock()
         RejectionSampler(raw.geometry)
         rejection = {stage: raw_stats.timings_s[stage] for stage in REJECTION_STAGES}
         rejection["sampler"] = clock() - start
-        area, stats = build_navigable_area(chart, DRAUGHT_M, CLEARANCE_M, box, simplify_m=SIMPLIFY_M)
+        area, stats = build_navigable_area(chart, PAPER_RULE, box, simplify_m=SIMPLIFY_M)
         start = clock()
         TriangulationSampler(area.vertices, area.triangles)
         triangulation = {**stats.timings_s, "sampler": clock() - start}

@@ -61,14 +61,14 @@ def build_areas(draughts=DRAUGHTS_M, geofilter=GEOFILTER) -> dict[float, tuple]:
     """(simplified, raw) navigable areas per draught, in one frame."""
     from garrt_enc.area_builder import build_navigable_area
     from garrt_enc.chart_reader import read_charts
+    from garrt_enc.under_keel import UnderKeelClearance
 
     chart = read_charts([CELL])
     areas = {}
     for draught in draughts:
-        simplified, _ = build_navigable_area(chart, draught, CLEARANCE_M, geofilter, simplify_m=SIMPLIFY_M)
-        raw, _ = build_navigable_area(
-            chart, draught, CLEARANCE_M, geofilter, simplify_m=0.0, origin=simplified.frame
-        )
+        terms = UnderKeelClearance.charted_only(draught, CLEARANCE_M)  # the paper's rule
+        simplified, _ = build_navigable_area(chart, terms, geofilter, simplify_m=SIMPLIFY_M)
+        raw, _ = build_navigable_area(chart, terms, geofilter, simplify_m=0.0, origin=simplified.frame)
         areas[draught] = (simplified, raw)
     return areas
 

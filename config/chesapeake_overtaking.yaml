@@ -5,6 +5,9 @@ name: chesapeake_overtaking
 chart:
   cells: [../../shared/data/enc/US4MD81M/US4MD81M.000]
   clearance_m: 0.5
+  # The paper's rule, DRVAL1 >= draught + clearance. With the cell's zones of confidence (M_QUAL: A2
+  # on much of the 10.9 m contour, +/- 1.2 m) this draught would not reach the goal.
+  survey_uncertainty: false
   geofilter: [-76.50, 38.66, -76.38, 38.84]   # the stretch of channel the encounter happens in
   simplify_m: 10
 own_ship: {lat: 38.69096, lon: -76.44089, course_deg: 0, speed_kn: 14, length_m: 180,

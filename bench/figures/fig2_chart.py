@@ -14,7 +14,7 @@ from garrt_enc.area_builder import build_navigable_area
 from garrt_enc.chart_plot import plot_chart_stages
 from garrt_enc.chart_reader import read_charts
 from garrt_enc.geofilter import geofilter_polygon
-from garrt_planner.planning.scenario import chart_paths, load_scenario
+from garrt_planner.planning.scenario import chart_paths, load_scenario, under_keel
 
 
 def make(out_dir: Path = FIGURES_DIR) -> dict:
@@ -23,15 +23,10 @@ def make(out_dir: Path = FIGURES_DIR) -> dict:
     scenario = load_scenario(SCENARIOS["head_on"])
     chart = read_charts(chart_paths(scenario))
     geofilter = scenario.chart["geofilter"]
-    area, stats = build_navigable_area(
-        chart,
-        scenario.own_ship.draught_m,
-        scenario.chart["clearance_m"],
-        geofilter,
-        simplify_m=scenario.chart["simplify_m"],
-    )
+    terms = under_keel(scenario)
+    area, stats = build_navigable_area(chart, terms, geofilter, simplify_m=scenario.chart["simplify_m"])
     path = checked_png(
-        plot_chart_stages(chart, area, geofilter_polygon(geofilter), out_dir / "fig2_chart.png")
+        plot_chart_stages(chart, area, geofilter_polygon(geofilter), out_dir / "fig2_chart.png", terms)
     )
     return {
         "figure": path.name,

@@ -17,6 +17,7 @@ from garrt_enc.errors import InputError
 from garrt_enc.local_frame import LocalFrame
 from garrt_enc.simplification import simplify_inside
 from garrt_enc.synthetic_chart import write_synthetic_chart
+from garrt_enc.under_keel import UnderKeelClearance
 
 DRAUGHTS_M = (3.0, 5.0, 10.0)
 DEEP_CHANNEL_BOX = (-76.45, 38.55, -76.30, 38.75)  # lon/lat around the bay's deep channel
@@ -73,7 +74,7 @@ def _expected_water(independent, required_m, frame, box=None):
 
 @pytest.mark.parametrize("draught_m", (0.5, *DRAUGHTS_M))  # 0.5 m: the dredged areas count too
 def test_area_equals_an_independent_union(chart, independent, draught_m):
-    area, stats = build_navigable_area(chart, draught_m, hazard_buffer_m=0.0)
+    area, stats = build_navigable_area(chart, UnderKeelClearance.charted_only(draught_m), hazard_buffer_m=0.0)
     expected = _expected_water(independent, draught_m, area.frame)
     assert area.area_m2 == pytest.approx(expected.area, rel=1e-6)
     assert shapely.symmetric_difference(area.geometry, expected).area < 1e-6 * expected.area
@@ -91,15 +92,17 @@ def test_overlapping_polygons_take_the_full_union():
 def test_deep_water_matches_the_chart_notes(chart):
     # data README: DRVAL1 >= 5 m: 28 polygons, about 761 km2; >= 10 m: 6 polygons, about 352 km2
     for draught_m, polygons, km2 in ((5.0, 28, 761.0), (10.0, 6, 352.0)):
-        area, stats = build_navigable_area(chart, draught_m, hazard_buffer_m=0.0)
+        area, stats = build_navigable_area(
+            chart, UnderKeelClearance.charted_only(draught_m), hazard_buffer_m=0.0
+        )
         assert stats.depth_areas_used == polygons
         assert area.area_m2 / 1e6 == pytest.approx(km2, rel=0.01)
 
 
 def test_hazard_buffers_remove_water_around_dangerous_hazards(chart):
     required = 10.0
-    plain, _ = build_navigable_area(chart, required, hazard_buffer_m=0.0)
-    buffered, _ = build_navigable_area(chart, required, hazard_buffer_m=50.0)
+    plain, _ = build_navigable_area(chart, UnderKeelClearance.charted_only(required), hazard_buffer_m=0.0)
+    buffered, _ = build_navigable_area(chart, UnderKeelClearance.charted_only(required), hazard_buffer_m=50.0)
     dangerous = chart.hazards[~(chart.valsou >= required)]
     points = buffered.frame.geometry_to_local(dangerous[shapely.get_type_id(dangerous) == 0])
     inside = points[plain.contains(shapely.get_x(points), shapely.get_y(points))]
@@ -111,7 +114,9 @@ def test_hazard_buffers_remove_water_around_dangerous_hazards(chart):
 
 
 def test_geofilter_crops_and_sets_the_origin(chart, independent):
-    area, stats = build_navigable_area(chart, 10.0, geofilter=DEEP_CHANNEL_BOX, hazard_buffer_m=0.0)
+    area, stats = build_navigable_area(
+        chart, UnderKeelClearance.charted_only(10.0), geofilter=DEEP_CHANNEL_BOX, hazard_buffer_m=0.0
+    )
     assert area.frame.origin_lon == pytest.approx(-76.375) and area.frame.origin_lat == pytest.approx(38.65)
     expected = _expected_water(independent, 10.0, area.frame, DEEP_CHANNEL_BOX)
     assert area.area_m2 == pytest.approx(expected.area, rel=1e-6)
@@ -119,7 +124,11 @@ def test_geofilter_crops_and_sets_the_origin(chart, independent):
     assert box_local.buffer(1.0).covers(area.geometry)
     polygon = shapely.Polygon([(-76.45, 38.55), (-76.30, 38.55), (-76.45, 38.75)])
     triangle_area, _ = build_navigable_area(
-        chart, 10.0, geofilter=polygon, hazard_buffer_m=0.0, origin=area.frame
+        chart,
+        UnderKeelClearance.charted_only(10.0),
+        geofilter=polygon,
+        hazard_buffer_m=0.0,
+        origin=area.frame,
     )
     assert 0.0 < triangle_area.area_m2 < area.area_m2
     assert area.geometry.buffer(1e-3).covers(triangle_area.geometry)
@@ -127,8 +136,10 @@ def test_geofilter_crops_and_sets_the_origin(chart, independent):
 
 @pytest.mark.parametrize("draught_m", DRAUGHTS_M)
 def test_simplification_never_adds_water(chart, draught_m):
-    true, _ = build_navigable_area(chart, draught_m)
-    simplified, stats = build_navigable_area(chart, draught_m, simplify_m=10.0, origin=true.frame)
+    true, _ = build_navigable_area(chart, UnderKeelClearance.charted_only(draught_m))
+    simplified, stats = build_navigable_area(
+        chart, UnderKeelClearance.charted_only(draught_m), simplify_m=10.0, origin=true.frame
+    )
     assert true.geometry.buffer(1e-6).covers(simplified.geometry)
     assert stats.vertices_simplified < 0.6 * stats.vertices_unsimplified
     assert simplified.area_m2 > 0.97 * true.area_m2
@@ -169,7 +180,7 @@ def test_simplify_inside_stays_inside_any_jagged_area(lobes, jag, holes, toleran
 def test_dredged_areas_are_navigable(tmp_path):
     """Without DRGARE the dredged channel through the bank would vanish for a deep ship."""
     chart = read_charts(write_synthetic_chart(tmp_path / "strait.gpkg"))
-    area, _ = build_navigable_area(chart, 9.0, 1.0)
+    area, _ = build_navigable_area(chart, UnderKeelClearance(9.0, 1.0))
     dredged = area.frame.geometry_to_local(chart.depth_areas[chart.depth_layers == "DRGARE"][0])
     assert area.geometry.intersection(dredged).area == pytest.approx(dredged.area, rel=1e-6)
 
@@ -185,22 +196,26 @@ def _land_box(chart):
 
 def test_bad_geofilters_and_empty_results(chart):
     with pytest.raises(InputError, match="lies outside the chart"):
-        build_navigable_area(chart, 5.0, geofilter=(10.0, 55.0, 10.1, 55.1))
+        build_navigable_area(chart, UnderKeelClearance.charted_only(5.0), geofilter=(10.0, 55.0, 10.1, 55.1))
     with pytest.raises(InputError, match="no depth areas in geofilter"):
-        build_navigable_area(chart, 5.0, geofilter=_land_box(chart))
+        build_navigable_area(chart, UnderKeelClearance.charted_only(5.0), geofilter=_land_box(chart))
     with pytest.raises(InputError, match="no depth area at least 50 m deep"):
-        build_navigable_area(chart, 45.0, 5.0)
+        build_navigable_area(chart, UnderKeelClearance.charted_only(45.0, 5.0))
     with pytest.raises(InputError, match="LON_MIN < LON_MAX"):
-        build_navigable_area(chart, 5.0, geofilter=(-76.3, 38.5, -76.4, 38.6))
+        build_navigable_area(
+            chart, UnderKeelClearance.charted_only(5.0), geofilter=(-76.3, 38.5, -76.4, 38.6)
+        )
     with pytest.raises(InputError, match="LON_MIN LAT_MIN LON_MAX LAT_MAX"):
-        build_navigable_area(chart, 5.0, geofilter=(-76.3, 38.5))
+        build_navigable_area(chart, UnderKeelClearance.charted_only(5.0), geofilter=(-76.3, 38.5))
     with pytest.raises(InputError, match="draught_m must be"):
-        build_navigable_area(chart, float("nan"))
+        build_navigable_area(chart, UnderKeelClearance(float("nan")))
     with pytest.raises(InputError, match="no navigable water"):
-        build_navigable_area(chart, 10.0, geofilter=DEEP_CHANNEL_BOX, hazard_buffer_m=20_000.0)
+        build_navigable_area(
+            chart, UnderKeelClearance.charted_only(10.0), geofilter=DEEP_CHANNEL_BOX, hazard_buffer_m=20_000.0
+        )
 
 
 def test_default_origin_is_the_area_centre(chart):
-    area, _ = build_navigable_area(chart, 10.0)
+    area, _ = build_navigable_area(chart, UnderKeelClearance.charted_only(10.0))
     lon_min, lat_min, lon_max, lat_max = shapely.total_bounds(chart.depth_areas[chart.drval1 >= 10.0])
     assert area.frame == LocalFrame(0.5 * (lat_min + lat_max), 0.5 * (lon_min + lon_max))

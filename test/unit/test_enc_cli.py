@@ -100,7 +100,7 @@ def test_refuses_to_overwrite_an_input(capsys, tmp_path):
         (["nowhere.000", "--draught", "5"], "chart file not found"),
         (["--draught", "5"], "give at least one CELL or --synthetic"),
         (["--synthetic", "--draught", "5", "--geofilter", "0", "0", "1", "1"], "lies outside the chart"),
-        (["--synthetic", "--draught", "40"], "no depth area at least 40 m deep"),
+        (["--synthetic", "--draught", "40"], "no depth area at least 40.5 m deep"),
         (["--synthetic", "--draught", "5", "--simplify", "-1"], "simplify_m must be"),
     ],
 )

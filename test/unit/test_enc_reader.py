@@ -68,10 +68,10 @@ def test_hazard_soundings_keep_unknown_as_nan(chart):
     assert set(np.unique(chart.hazard_layers)) == {"OBSTRN", "WRECKS", "UWTROC"}
 
 
-def test_two_cells_concatenate(cell, chart):
-    both = read_charts([cell, cell])
-    assert len(both.depth_areas) == 2 * len(chart.depth_areas)
-    assert both.sources == (str(cell), str(cell))
+def test_the_same_cell_given_twice_is_read_once(cell, chart):
+    both = read_charts([cell, cell.parent])  # as a file and as the folder holding it
+    assert len(both.depth_areas) == len(chart.depth_areas) and len(both.cells) == 1
+    assert both.sources == (str(cell),)
 
 
 def _geojson(path, features):

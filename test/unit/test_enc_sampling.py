@@ -11,6 +11,7 @@ from data_paths import shared_data
 from garrt_enc.area_builder import build_navigable_area
 from garrt_enc.chart_reader import read_charts
 from garrt_enc.triangulation import triangle_areas
+from garrt_enc.under_keel import UnderKeelClearance
 
 GRID = 24  # cells per side of the bounding box
 MIN_EXPECTED = 20.0  # cells expecting fewer samples are left out of the chi-square
@@ -24,7 +25,7 @@ def chart():
 
 @pytest.fixture(scope="module", params=[3.0, 5.0, 10.0], ids=lambda d: f"D{d:g}")
 def area(chart, request):
-    return build_navigable_area(chart, request.param, simplify_m=10.0)[0]
+    return build_navigable_area(chart, UnderKeelClearance.charted_only(request.param), simplify_m=10.0)[0]
 
 
 def _cells(geometry):

@@ -9,6 +9,7 @@ import shapely
 from garrt_enc.area_builder import build_navigable_area
 from garrt_enc.chart_reader import ChartData, read_charts
 from garrt_enc.synthetic_chart import deep_channel_ends, default_chart_path, write_synthetic_chart
+from garrt_enc.under_keel import UnderKeelClearance
 
 
 @pytest.fixture(scope="module")
@@ -38,7 +39,7 @@ def test_round_trip_has_every_s57_layer(chart):
 
 def test_deep_ship_sails_end_to_end_through_the_dredged_channel(chart):
     west, east = deep_channel_ends()
-    area, _ = build_navigable_area(chart, 9.0, 1.0)
+    area, _ = build_navigable_area(chart, UnderKeelClearance(9.0, 1.0))
     assert _part_of(area, west) is not None and _part_of(area, west) == _part_of(area, east)
     x = np.linspace(-4800.0, 4800.0, 97)  # the channel is 400 m to 1.4 km wide along the strait
     widths = [area.geometry.intersection(shapely.LineString([(xi, -3000), (xi, 3000)])).length for xi in x]
@@ -54,21 +55,21 @@ def test_deep_ship_sails_end_to_end_through_the_dredged_channel(chart):
         chart.hazard_layers,
         chart.sources,
     )
-    closed, _ = build_navigable_area(no_dredging, 9.0, 1.0, origin=area.frame)
+    closed, _ = build_navigable_area(no_dredging, UnderKeelClearance(9.0, 1.0), origin=area.frame)
     assert _part_of(closed, west) != _part_of(closed, east)
 
 
 def test_small_ships_have_the_shallower_water_beside_the_channel(chart):
-    deep, _ = build_navigable_area(chart, 9.0, 1.0)
-    small, _ = build_navigable_area(chart, 4.0, 1.0, origin=deep.frame)
+    deep, _ = build_navigable_area(chart, UnderKeelClearance(9.0, 1.0))
+    small, _ = build_navigable_area(chart, UnderKeelClearance(4.0, 1.0), origin=deep.frame)
     assert small.area_m2 > 3.0 * deep.area_m2
     assert small.geometry.buffer(1e-6).covers(deep.geometry)
 
 
 def test_hazards_make_holes_only_where_dangerous(chart):
-    deep, _ = build_navigable_area(chart, 9.0, 1.0)
+    deep, _ = build_navigable_area(chart, UnderKeelClearance(9.0, 1.0))
     assert shapely.get_num_interior_rings(deep.geometry) == 1  # the 7.5 m wreck; the 14 m one is safe
-    deeper, _ = build_navigable_area(chart, 14.0, 1.0)
+    deeper, _ = build_navigable_area(chart, UnderKeelClearance(14.0, 1.0))
     assert deeper.area_m2 < deep.area_m2
 
 

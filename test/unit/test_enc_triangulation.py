@@ -10,6 +10,7 @@ from data_paths import shared_data
 from garrt_enc.area_builder import build_navigable_area
 from garrt_enc.chart_reader import read_charts
 from garrt_enc.triangulation import triangle_areas, triangulate
+from garrt_enc.under_keel import UnderKeelClearance
 
 
 @pytest.fixture(scope="module")
@@ -30,7 +31,7 @@ def _check_exact(geometry, vertices, triangles):
 @pytest.mark.parametrize("draught_m", [3.0, 5.0, 10.0])
 @pytest.mark.parametrize("simplify_m", [0.0, 15.0])
 def test_real_cell_triangulation_is_exact_and_inside(chart, draught_m, simplify_m):
-    area, _ = build_navigable_area(chart, draught_m, simplify_m=simplify_m)
+    area, _ = build_navigable_area(chart, UnderKeelClearance.charted_only(draught_m), simplify_m=simplify_m)
     assert shapely.get_num_interior_rings(shapely.get_parts(area.geometry)).sum() > 0  # holes exercised
     _check_exact(area.geometry, area.vertices, area.triangles)
 

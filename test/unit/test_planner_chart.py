@@ -23,10 +23,15 @@ GEOFILTER = (-76.50, 38.60, -76.38, 38.84)
 def areas():
     from garrt_enc.area_builder import build_navigable_area
     from garrt_enc.chart_reader import read_charts
+    from garrt_enc.under_keel import UnderKeelClearance
 
     chart = read_charts([shared_data("enc/US4MD81M/US4MD81M.000")])
-    simplified, _ = build_navigable_area(chart, 9.5, 0.5, GEOFILTER, simplify_m=10.0)
-    raw, _ = build_navigable_area(chart, 9.5, 0.5, GEOFILTER, simplify_m=0.0, origin=simplified.frame)
+    simplified, _ = build_navigable_area(
+        chart, UnderKeelClearance.charted_only(9.5, 0.5), GEOFILTER, simplify_m=10.0
+    )
+    raw, _ = build_navigable_area(
+        chart, UnderKeelClearance.charted_only(9.5, 0.5), GEOFILTER, simplify_m=0.0, origin=simplified.frame
+    )
     return simplified, raw
 
 

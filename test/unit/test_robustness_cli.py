@@ -143,7 +143,7 @@ def test_chart_without_depth_areas(tmp_path):
 
 def test_chart_without_water_deep_enough(tmp_path, ponds):
     result = garrt("chart", ponds, "--draught", 25, cwd=tmp_path)
-    assert_fails_cleanly(result, r"no depth area at least 25 m deep .* deepest DRVAL1 there is 20 m")
+    assert_fails_cleanly(result, r"no depth area at least 25.5 m deep .* deepest DRVAL1 there is 20 m")
 
 
 def test_geofilter_outside_the_chart(tmp_path):

@@ -31,6 +31,7 @@ from garrt_ais_sim.ais_records import KNOT_M_S, AisRecords
 from garrt_ais_sim.traffic_scenario import report_interval_s
 from garrt_enc.errors import InputError
 from garrt_enc.navigable_area import NavigableArea
+from garrt_enc.under_keel import UnderKeelClearance
 
 STATIC_REPORT_INTERVAL_S = 360.0  # ITU-R M.1371-5 Annex 1 Table 2: static and voyage data every 6 min
 SHORE_PENALTY = 4.0  # a grid step next to the shore costs (1 + 4) times its length
@@ -41,6 +42,11 @@ OFFSET_CORRELATION_M = 3000.0  # along-track correlation length of the cross-tra
 GATES_PER_CLASS = 4
 MMSI_BASE = 366_990_000  # 366-369: US maritime identification digits; a block of made-up identities
 DEFAULT_START_T = 1_700_000_000.0  # 2023-11-14 22:13:20 UTC
+
+
+def draught_class_water(draught_m: float) -> UnderKeelClearance:
+    """The water of a draught class: charted depth at least the draught (no margin, no survey term)."""
+    return UnderKeelClearance.charted_only(draught_m)
 
 
 @dataclass(frozen=True)

@@ -12,7 +12,7 @@ import sys
 import time
 from pathlib import Path
 
-from garrt_ais_sim.historical_traffic import TrafficParams, generate_traffic, write_nmea
+from garrt_ais_sim.historical_traffic import TrafficParams, draught_class_water, generate_traffic, write_nmea
 from garrt_enc.errors import InputError
 
 DEFAULT_DRAUGHT_CLASSES_M = (3.0, 6.0, 9.0, 12.0)  # upper draughts: small craft to large bulk/tankers
@@ -58,7 +58,7 @@ def run(args: argparse.Namespace) -> int:
         print(f"garrt traffic: navigable area for draught {draught:g} m", file=sys.stderr)
         try:
             area, _ = build_navigable_area(
-                chart, draught, geofilter=args.geofilter, origin=origin, simplify_m=5.0
+                chart, draught_class_water(draught), geofilter=args.geofilter, origin=origin, simplify_m=5.0
             )
         except InputError as error:  # no water that deep: no vessels of that class
             skipped.append({"draught_m": draught, "reason": str(error)})

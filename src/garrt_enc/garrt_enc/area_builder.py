@@ -1,8 +1,10 @@
 """From chart layers to the navigable area of one ship: filter, crop, simplify, triangulate.
 
-Navigable water for draught D and under-keel clearance c is the union of depth areas (DEPARE) and
-dredged areas (DRGARE) whose minimum depth DRVAL1 >= D + c, minus land (LNDARE), minus hazards
-(OBSTRN, WRECKS, UWTROC) whose sounding VALSOU < D + c or is unknown, each grown by a buffer.
+Navigable water is the union of the depth areas (DEPARE) and dredged areas (DRGARE) whose minimum
+depth DRVAL1 is deep enough by the under-keel rule (under_keel.py: charted depth + water level >=
+draught + squat + survey uncertainty + clearance), minus land (LNDARE), minus hazards (OBSTRN,
+WRECKS, UWTROC) whose sounding VALSOU is not deep enough by the same rule or is unknown, each grown
+by a buffer. Gaps along the seams between chart cells are closed (portfolio.py).
 """
 
 from __future__ import annotations
@@ -14,12 +16,14 @@ import numpy as np
 import shapely
 from shapely.geometry.base import BaseGeometry
 
-from garrt_enc.chart_reader import ChartData
+from garrt_enc.chart_data import ChartData
 from garrt_enc.errors import InputError
 from garrt_enc.geofilter import Geofilter, geofilter_polygon, is_box
 from garrt_enc.local_frame import LocalFrame
 from garrt_enc.navigable_area import NavigableArea
+from garrt_enc.portfolio import close_seam_gaps
 from garrt_enc.simplification import polygonal_part, simplify_inside
+from garrt_enc.under_keel import UnderKeelClearance
 
 DEFAULT_HAZARD_BUFFER_M = 20.0  # keep-off distance around point hazards and their outlines
 HAZARD_QUAD_SEGS = 4  # 16-gon discs: within 2 % of the radius, few vertices
@@ -37,6 +41,9 @@ class BuildStats:
     obstacles_cut: int = 0  # land parts and buffered hazards that cut into the water
     vertices_unsimplified: int = 0
     vertices_simplified: int = 0
+    water_by_cell_m2: list[float] = field(
+        default_factory=list
+    )  # unsimplified water each of chart.cells governs
 
     @property
     def vertex_reduction(self) -> float:
@@ -48,40 +55,37 @@ class BuildStats:
 
 def build_navigable_area(
     chart: ChartData,
-    draught_m: float,
-    clearance_m: float = 0.0,
+    under_keel: UnderKeelClearance,
     geofilter: Geofilter | None = None,
     simplify_m: float = 0.0,
     hazard_buffer_m: float = DEFAULT_HAZARD_BUFFER_M,
     origin: LocalFrame | tuple[float, float] | None = None,
 ) -> tuple[NavigableArea, BuildStats]:
-    """The triangulated navigable area for draught + clearance, in a local frame.
+    """The triangulated navigable area for the under-keel terms, in a local frame.
 
     `geofilter` is a (lon_min, lat_min, lon_max, lat_max) box or a lon/lat polygon (None: the whole
     chart). `origin` is a LocalFrame or (lat, lon) in degrees; by default the centre of the geofilter
     (or of the navigable water when there is none). Raises InputError when the geofilter misses the
     chart, holds no depth areas, or no water is deep enough.
     """
-    for name, value in (("draught_m", draught_m), ("clearance_m", clearance_m), ("simplify_m", simplify_m)):
+    for name, value in (("simplify_m", simplify_m), ("hazard_buffer_m", hazard_buffer_m)):
         if not (np.isfinite(value) and value >= 0.0):
             raise InputError(f"{name} must be a finite value >= 0, got {value}")
-    if not (np.isfinite(hazard_buffer_m) and hazard_buffer_m >= 0.0):
-        raise InputError(f"hazard_buffer_m must be a finite value >= 0, got {hazard_buffer_m}")
     stats = BuildStats()
     clock = _StageClock(stats.timings_s)
-    required_m = draught_m + clearance_m
 
     region = geofilter_polygon(geofilter) if geofilter is not None else None
-    depth, hazards = _filter(chart, required_m, region)
-    stats.depth_areas_used = len(depth)
+    depth, hazards, stats.depth_areas_used = _filter(chart, under_keel, region)
     clock.lap("filter")
 
     frame = _frame(origin, region, depth)
-    water, stats.obstacles_cut = _crop(depth, chart.land, hazards, region, frame, hazard_buffer_m)
+    water, stats.obstacles_cut = _crop(depth, chart, hazards, region, frame, hazard_buffer_m)
     if water.is_empty:
         raise InputError(
-            f"no navigable water at least {required_m:g} m deep is left after removing land and hazards"
+            f"no navigable water deep enough ({under_keel.describe(chart.has_quality_data)}) is left "
+            "after removing land and hazards"
         )
+    stats.water_by_cell_m2 = _water_by_cell(water, chart, frame)
     clock.lap("crop")
 
     stats.vertices_unsimplified = int(shapely.get_num_coordinates(water))
@@ -93,8 +97,14 @@ def build_navigable_area(
     stats.vertices_simplified = int(shapely.get_num_coordinates(simplified))
     clock.lap("simplify")
 
-    source = ", ".join(chart.sources)
-    area = NavigableArea.from_geometry(simplified, frame, draught_m, clearance_m, source)
+    area = NavigableArea.from_geometry(
+        simplified,
+        frame,
+        under_keel.draught_m,
+        under_keel.clearance_m,
+        ", ".join(chart.sources),
+        under_keel.describe(chart.has_quality_data),
+    )
     clock.lap("triangulate")
     return area, stats
 
@@ -110,30 +120,28 @@ class _StageClock:
 
 
 def _filter(
-    chart: ChartData, required_m: float, region: BaseGeometry | None
-) -> tuple[np.ndarray, np.ndarray]:
-    """Depth areas in the region deep enough, and the hazards dangerous at that depth (lon/lat)."""
-    depth = chart.depth_areas
+    chart: ChartData, under_keel: UnderKeelClearance, region: BaseGeometry | None
+) -> tuple[np.ndarray, np.ndarray, int]:
+    """Depth areas (or their parts) in the region deep enough, their count, and the dangerous hazards."""
     if region is not None:
         if not shapely.intersects(shapely.box(*chart.bounds), region):
             raise InputError(
                 f"geofilter {region.bounds} lies outside the chart {tuple(map(float, chart.bounds))}"
             )
         shapely.prepare(region)
-        in_region = shapely.intersects(region, depth)
+        in_region = shapely.intersects(region, chart.depth_areas)
         if not in_region.any():
             raise InputError(f"no depth areas in geofilter {region.bounds}")
     else:
-        in_region = np.ones(len(depth), dtype=bool)
-    deep = in_region & (chart.drval1 >= required_m)  # NaN (unknown depth) is never deep enough
-    if not deep.any():
+        in_region = np.ones(len(chart.depth_areas), dtype=bool)
+    depth, used = chart.navigable_depth_areas(under_keel, in_region)
+    if len(depth) == 0:
         raise InputError(
-            f"no depth area at least {required_m:g} m deep (DRVAL1) in the "
-            f"{'geofilter' if region is not None else 'chart'}; deepest DRVAL1 there is "
-            f"{np.nanmax(chart.drval1[in_region], initial=-np.inf):g} m"
+            f"no depth area at least {under_keel.base_requirement_m:g} m deep (DRVAL1) in the "
+            f"{'geofilter' if region is not None else 'chart'} ({under_keel.describe(chart.has_quality_data)}); "
+            f"deepest DRVAL1 there is {np.nanmax(chart.drval1[in_region], initial=-np.inf):g} m"
         )
-    dangerous = ~(chart.valsou >= required_m)  # unknown soundings count as dangerous
-    return depth[deep], chart.hazards[dangerous]
+    return depth, chart.hazards[chart.dangerous_hazards(under_keel)], len(np.unique(used))
 
 
 def _frame(
@@ -168,7 +176,7 @@ def union_of_tiles(polygons: np.ndarray) -> BaseGeometry:
 
 def _crop(
     depth: np.ndarray,
-    land: np.ndarray,
+    chart: ChartData,
     hazards: np.ndarray,
     region: BaseGeometry | None,
     frame: LocalFrame,
@@ -185,7 +193,8 @@ def _crop(
             if is_box(region)
             else shapely.intersection(depth, region)
         )
-    water = union_of_tiles(depth[~shapely.is_empty(depth)])
+    water = close_seam_gaps(union_of_tiles(depth[~shapely.is_empty(depth)]), chart.seams)
+    land = chart.land
     shapely.prepare(water)
     is_area = shapely.get_type_id(land) == shapely.GeometryType.POLYGON
     obstacles = [frame.geometry_to_local(land[is_area & shapely.intersects(water, land)])]
@@ -204,6 +213,8 @@ def _crop(
         areas = hazards[shapely.get_type_id(hazards) == shapely.GeometryType.POLYGON]
         obstacles.append(frame.geometry_to_local(areas[shapely.intersects(water, areas)]))
     water = frame.geometry_to_local(water)
+    if not water.is_valid:  # parts cut along zones of confidence can pinch; projecting can cross them
+        water = polygonal_part(shapely.make_valid(water))
     obstacles = np.concatenate(obstacles)
     shapely.prepare(water)
     obstacles = obstacles[shapely.intersects(water, obstacles)]
@@ -212,3 +223,15 @@ def _crop(
     parts = shapely.get_parts(polygonal_part(water))
     kept = parts[shapely.area(parts) >= MIN_PART_AREA_M2]
     return polygonal_part(shapely.GeometryCollection(kept.tolist())), len(obstacles)
+
+
+def _water_by_cell(water: BaseGeometry, chart: ChartData, frame: LocalFrame) -> list[float]:
+    """Area of the (unsimplified) water inside the region each cell governs, m2, as chart.cells."""
+    if len(chart.cells) == 1:
+        return [float(water.area)]
+    return [
+        float(
+            shapely.intersection(water, frame.geometry_to_local(shapely.segmentize(cell.governed, 1e-3))).area
+        )
+        for cell in chart.cells
+    ]

@@ -1,4 +1,5 @@
-"""RViz markers of a navigable area: its triangulation as a filled surface, its boundary as lines.
+"""RViz markers of a navigable area: its triangulation as a filled surface, its boundary as lines,
+and the under-keel terms it was made with as text above its north-west corner.
 
 geometry_msgs follow REP-103: x = east, y = north.
 """
@@ -15,6 +16,8 @@ from garrt_enc.triangulation import polygons_of
 
 WATER = ColorRGBA(r=0.55, g=0.75, b=0.95, a=0.6)
 BOUNDARY = ColorRGBA(r=0.1, g=0.2, b=0.5, a=1.0)
+TEXT = ColorRGBA(r=0.0, g=0.0, b=0.0, a=1.0)
+TEXT_HEIGHT_M = 150.0
 
 
 def _points(xy: np.ndarray) -> list[Point]:
@@ -33,8 +36,13 @@ def area_markers(area: NavigableArea, stamp) -> MarkerArray:
     boundary = Marker(ns="navigable_area", id=1, type=Marker.LINE_LIST, action=Marker.ADD, color=BOUNDARY)
     boundary.scale.x = 5.0  # line width, m
     boundary.points = _points(np.vstack(edges) if edges else np.zeros((0, 2)))
-    for marker in (surface, boundary):
+    terms = Marker(ns="navigable_area", id=2, type=Marker.TEXT_VIEW_FACING, action=Marker.ADD, color=TEXT)
+    terms.scale.z = TEXT_HEIGHT_M
+    terms.text = area.under_keel or f"charted depth >= {area.draught_m + area.clearance_m:g} m"
+    east_min, _, _, north_max = area.geometry.bounds if not area.geometry.is_empty else (0.0, 0.0, 0.0, 0.0)
+    for marker in (surface, boundary, terms):
         marker.header.frame_id = "map"
         marker.header.stamp = stamp
         marker.pose.orientation.w = 1.0
-    return MarkerArray(markers=[surface, boundary])
+    terms.pose.position.x, terms.pose.position.y = float(east_min), float(north_max + TEXT_HEIGHT_M)
+    return MarkerArray(markers=[surface, boundary, terms])

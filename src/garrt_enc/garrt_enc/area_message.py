@@ -39,6 +39,7 @@ def to_message(area: NavigableArea, stamp=None) -> NavigableAreaMsg:
     msg.vertex_north = area.vertices[:, 1].tolist()
     msg.triangles = area.triangles.astype(np.uint32).ravel().tolist()
     msg.source = area.source
+    msg.under_keel = area.under_keel
     return msg
 
 
@@ -90,5 +91,12 @@ def from_message(msg: NavigableAreaMsg) -> NavigableArea:
     frame = LocalFrame(msg.origin_latitude, msg.origin_longitude)
     geometry = shapely.MultiPolygon(polygons) if len(polygons) != 1 else polygons[0]
     return NavigableArea(
-        frame, geometry, vertices, triangles.astype(np.int32), msg.draught, msg.clearance, msg.source
+        frame,
+        geometry,
+        vertices,
+        triangles.astype(np.int32),
+        msg.draught,
+        msg.clearance,
+        msg.source,
+        msg.under_keel,
     )

@@ -1,14 +1,18 @@
-"""Read the layers a navigable area needs from S-57 cells, GeoPackages or GeoJSON files.
+"""Read chart cells (S-57, GeoPackage, GeoJSON) and compose them into the chart of a voyage.
 
 Every format goes through one reader: GDAL (via pyogrio) opens the file, and layers are looked up by
 their S-57 object class names: DEPARE and DRGARE (depth areas, DRVAL1), LNDARE (land), OBSTRN,
-WRECKS and UWTROC (hazards, VALSOU). S-57 cells are opened with their update files (.001, .002, ...)
-applied. In a file without DEPARE/DRGARE (e.g. a GeoJSON of depth polygons) the one layer that is
-not land or a hazard holds the depth areas, with the depth in `depth_attribute`. Coordinates are returned in WGS84 lon/lat.
+WRECKS and UWTROC (hazards, VALSOU), M_COVR (coverage, CATCOV), M_QUAL (zones of confidence,
+CATZOC) and DSID (the data set's scale, usage band and datums: DSPM_CSCL, DSID_INTU, DSPM_SDAT,
+DSPM_HDAT). S-57 cells are opened with their update files (.001, .002, ...) applied. A GeoPackage
+carries the same layer names (DSID as a table without geometry). In a file without DEPARE/DRGARE
+(e.g. a GeoJSON of depth polygons) the one layer that is not land, a hazard or metadata holds the
+depth areas, with the depth in `depth_attribute`. Coordinates are returned in WGS84 lon/lat.
 """
 
 from __future__ import annotations
 
+import math
 import re
 from dataclasses import dataclass
 from pathlib import Path
@@ -19,8 +23,13 @@ import shapely
 from pyogrio import raw
 from pyogrio.errors import DataLayerError, DataSourceError
 from pyproj import CRS, Transformer
+from shapely.geometry.base import BaseGeometry
 
+from garrt_enc.chart_data import LAND_LAYER, ChartData
 from garrt_enc.errors import InputError
+from garrt_enc.exchange_set import expand_chart_paths
+from garrt_enc.portfolio import compose
+from garrt_enc.under_keel import QUALITY_UNKNOWN, ZOC_NAMES
 
 # GDAL S-57 driver open options (the same keys as the OGR_S57_OPTIONS configuration option):
 # apply the cell's update files, one point per sounding with its depth, no raw primitive layers.
@@ -34,81 +43,147 @@ S57_OPEN_OPTIONS = {
     "RECODE_BY_DSSI": "ON",
 }
 DEPTH_AREA_LAYERS = ("DEPARE", "DRGARE")  # depth areas and dredged areas, both with DRVAL1
-LAND_LAYER = "LNDARE"
 HAZARD_LAYERS = ("OBSTRN", "WRECKS", "UWTROC")  # obstructions, wrecks, underwater rocks, with VALSOU
+COVERAGE_LAYER, QUALITY_LAYER, METADATA_LAYER = "M_COVR", "M_QUAL", "DSID"
+NOT_DEPTH_LAYERS = {LAND_LAYER, *HAZARD_LAYERS, COVERAGE_LAYER, QUALITY_LAYER, METADATA_LAYER}
+CATCOV_COVERAGE = 1  # M_COVR CATCOV: 1 coverage available, 2 no coverage available
+WGS84_HDAT = 2  # S-57 horizontal datum code of WGS 84
 S57_CELL_SUFFIX = re.compile(r"\.\d{3}$")  # base cell .000; updates .001 ... are found by GDAL
 
 
 @dataclass(frozen=True)
-class ChartData:
-    """The chart layers as plain shapely arrays in WGS84 lon/lat, one entry per feature part."""
+class ChartCell:
+    """One chart file as read: its features (lon/lat), coverage, zones of confidence and rank."""
 
-    depth_areas: np.ndarray  # Polygons
-    drval1: np.ndarray  # minimum depth of each depth area, m (NaN: unknown)
-    depth_layers: np.ndarray  # "DEPARE" or "DRGARE" (or the file's layer name) per depth area
-    land: np.ndarray  # Polygons, LineStrings and Points of land
-    hazards: np.ndarray  # Points, LineStrings and Polygons of obstructions, wrecks and rocks
-    valsou: np.ndarray  # value of sounding over each hazard, m (NaN: unknown)
-    hazard_layers: np.ndarray  # "OBSTRN", "WRECKS" or "UWTROC" per hazard
-    sources: tuple[str, ...]
-
-    @property
-    def bounds(self) -> tuple[float, float, float, float]:
-        """(lon_min, lat_min, lon_max, lat_max) of the depth areas and land."""
-        return tuple(shapely.total_bounds(np.concatenate([self.depth_areas, self.land])))
-
-    def layer_counts(self) -> dict[str, int]:
-        """Number of feature parts per layer name."""
-        names = np.concatenate([self.depth_layers, self.hazard_layers, np.full(len(self.land), LAND_LAYER)])
-        values, counts = np.unique(names.astype(str), return_counts=True)
-        return dict(zip(values.tolist(), counts.tolist(), strict=True))
+    path: Path
+    name: str
+    depth_areas: np.ndarray
+    drval1: np.ndarray
+    depth_layers: np.ndarray
+    land: np.ndarray
+    hazards: np.ndarray
+    valsou: np.ndarray
+    hazard_layers: np.ndarray
+    coverage: BaseGeometry  # empty: the cell covers nothing and is not used
+    coverage_source: str  # "M_COVR" or "data extent"
+    quality_zones: np.ndarray | None  # M_QUAL polygons; None: the cell has no M_QUAL
+    zone_quality: np.ndarray  # CATZOC per zone (QUALITY_UNKNOWN where not given)
+    scale: int | None = None
+    usage_band: int | None = None
+    sounding_datum: int | None = None
+    updates_applied: int | None = None
+    warnings: tuple[str, ...] = ()
 
 
 def read_charts(paths: list[str | Path] | str | Path, depth_attribute: str = "DRVAL1") -> ChartData:
-    """Read one or more chart files (S-57 cells .000, GeoPackage, GeoJSON, ...) into one ChartData.
+    """Read chart files, folders of cells or exchange sets into one ChartData, best cell first.
 
-    Raises InputError for a missing file, a file GDAL cannot read, or a file without depth areas.
+    Raises InputError for a missing file, a file GDAL cannot read, a file without depth areas, an
+    exchange set with missing files, or cells that cannot be ranked or combined.
     """
     paths = [paths] if isinstance(paths, str | Path) else list(paths)
     if not paths:
         raise InputError("no chart file given")
-    parts = [_read_one(Path(p), depth_attribute) for p in paths]
-    return ChartData(
-        *(np.concatenate([part[k] for part in parts]) for k in range(7)),
-        sources=tuple(str(p) for p in paths),
-    )
+    files = list(dict.fromkeys(p.resolve() if p.exists() else p for p in expand_chart_paths(paths)))
+    return compose([read_cell(path, depth_attribute) for path in files])
 
 
-def _read_one(path: Path, depth_attribute: str) -> tuple[np.ndarray, ...]:
+def read_cell(path: str | Path, depth_attribute: str = "DRVAL1") -> ChartCell:
+    """One chart file; InputError for a missing or unreadable file or one without depth areas."""
+    path = Path(path)
     if not path.is_file():
         raise InputError(f"chart file not found: {path}")
     is_s57 = bool(S57_CELL_SUFFIX.search(path.name))
-    options = S57_OPEN_OPTIONS if is_s57 else {}
-    try:
-        layers = set(pyogrio.list_layers(path)[:, 0].tolist())
-    except (DataSourceError, DataLayerError) as error:
-        raise InputError(f"{path}: not a readable chart ({_first_line(error)})") from error
+    reader = _LayerReader(path, S57_OPEN_OPTIONS if is_s57 else {}, repair=is_s57)
+    layers = reader.layers()
     depth_names = [name for name in DEPTH_AREA_LAYERS if name in layers]
-    others = sorted(layers - {LAND_LAYER, *HAZARD_LAYERS})
+    others = sorted(layers - NOT_DEPTH_LAYERS)
     if not depth_names:
         if len(others) != 1 or is_s57:
             raise InputError(
                 f"{path}: no depth area layer ({', '.join(DEPTH_AREA_LAYERS)}, or one other layer "
-                f"beside land and hazards) in {sorted(layers)}"
+                f"beside land, hazards and metadata) in {sorted(layers)}"
             )
         depth_names = others  # a file of depth polygons, e.g. GeoJSON, with optional S-57 named layers
-    reader = _LayerReader(path, options, repair=is_s57)
-    depth = [reader.read(name, depth_attribute, polygons_only=True) for name in depth_names]
-    land = reader.read(LAND_LAYER, None) if LAND_LAYER in layers else _empty()
-    hazards = [reader.read(name, "VALSOU") for name in HAZARD_LAYERS if name in layers]
+    depth = [reader.read(name, depth_attribute, polygons_only=True, required=True) for name in depth_names]
     depth_geoms, drval1, depth_layers = (np.concatenate(x) for x in zip(*depth, strict=True))
     if len(depth_geoms) == 0:
         raise InputError(f"{path}: the depth area layers {depth_names} hold no polygons")
-    if hazards:
-        hazard_geoms, valsou, hazard_layers = (np.concatenate(x) for x in zip(*hazards, strict=True))
+    land = reader.read(LAND_LAYER, None)[0] if LAND_LAYER in layers else _empty()[0]
+    hazards = [reader.read(name, "VALSOU") for name in HAZARD_LAYERS if name in layers]
+    hazard_geoms, valsou, hazard_layers = (
+        (np.concatenate(x) for x in zip(*hazards, strict=True)) if hazards else _empty()
+    )
+    metadata = reader.metadata() if METADATA_LAYER in layers else {}
+    name = Path(str(metadata.get("DSID_DSNM") or path.name)).stem
+    warnings = []
+    if COVERAGE_LAYER in layers:
+        coverage, coverage_source = reader.coverage(), "M_COVR"
+        if coverage.is_empty:
+            warnings.append(f"{name}: its coverage (M_COVR, CATCOV = 1) is empty: the cell is not used")
     else:
-        hazard_geoms, valsou, hazard_layers = _empty()
-    return depth_geoms, drval1, depth_layers, land[0], hazard_geoms, valsou, hazard_layers
+        extent = np.concatenate(
+            [depth_geoms, land[shapely.get_type_id(land) == shapely.GeometryType.POLYGON]]
+        )
+        coverage, coverage_source = shapely.union_all(extent), "data extent"
+        if is_s57:
+            warnings.append(
+                f"{name}: no M_COVR: its coverage is taken as the extent of its depth areas and land"
+            )
+    zones, zone_quality = reader.quality_zones() if QUALITY_LAYER in layers else (None, np.array([], int))
+    updates_applied = _integer(metadata.get("DSID_UPDN"))
+    if is_s57:
+        warnings.extend(_update_warnings(path, name, updates_applied))
+    horizontal_datum = _integer(metadata.get("DSPM_HDAT"))
+    if horizontal_datum is not None and horizontal_datum != WGS84_HDAT:
+        raise InputError(
+            f"{path}: horizontal datum DSPM_HDAT = {horizontal_datum}, not WGS 84 ({WGS84_HDAT}): "
+            "its positions would be misplaced"
+        )
+    return ChartCell(
+        path=path,
+        name=name,
+        depth_areas=depth_geoms,
+        drval1=drval1,
+        depth_layers=depth_layers,
+        land=land,
+        hazards=hazard_geoms,
+        valsou=valsou,
+        hazard_layers=hazard_layers,
+        coverage=coverage,
+        coverage_source=coverage_source,
+        quality_zones=zones,
+        zone_quality=zone_quality,
+        scale=_integer(metadata.get("DSPM_CSCL")),
+        usage_band=_integer(metadata.get("DSID_INTU")),
+        sounding_datum=_integer(metadata.get("DSPM_SDAT")),
+        updates_applied=updates_applied,
+        warnings=tuple(warnings),
+    )
+
+
+def _update_warnings(path: Path, name: str, applied: int | None) -> list[str]:
+    """Update files beside a cell that GDAL did not apply (it stops at the first missing number)."""
+    numbers = sorted(
+        int(p.suffix[1:])
+        for p in path.parent.iterdir()
+        if p.stem.upper() == path.stem.upper() and S57_CELL_SUFFIX.search(p.name) and p.suffix != ".000"
+    )
+    if not numbers or (applied is not None and applied >= numbers[-1]):
+        return []
+    missing = sorted(set(range(1, numbers[-1] + 1)) - set(numbers))
+    gap = f"; update .{missing[0]:03d} is missing" if missing else ""
+    return [f"{name}: update files up to .{numbers[-1]:03d} lie beside it, {applied or 0} applied{gap}"]
+
+
+def _integer(value) -> int | None:
+    """An integer from a DSID field (int, float or text), None when absent or empty."""
+    if value is None or (isinstance(value, float) and math.isnan(value)):
+        return None
+    try:
+        return int(float(str(value).strip()))
+    except ValueError:
+        return None
 
 
 class _LayerReader:
@@ -117,28 +192,56 @@ class _LayerReader:
     def __init__(self, path: Path, open_options: dict[str, str], repair: bool) -> None:
         self.path, self.open_options, self.repair = path, open_options, repair
 
-    def read(
-        self, layer: str, attribute: str | None, polygons_only: bool = False
-    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    def layers(self) -> set[str]:
+        try:
+            return set(pyogrio.list_layers(self.path)[:, 0].tolist())
+        except (DataSourceError, DataLayerError) as error:
+            raise InputError(f"{self.path}: not a readable chart ({_first_line(error)})") from error
+
+    def _raw(self, layer: str):
         try:  # one open per layer: reading all fields is cheaper than asking for them first
-            meta, _, wkb, values = raw.read(self.path, layer=layer, **self.open_options)
+            return raw.read(self.path, layer=layer, **self.open_options)
         except (DataSourceError, DataLayerError) as error:
             raise InputError(f"{self.path}: cannot read layer {layer} ({_first_line(error)})") from error
+
+    def metadata(self) -> dict[str, object]:
+        """The first row of the DSID layer or table: {field: value}."""
+        meta, _, _, values = self._raw(METADATA_LAYER)
+        return {name: column[0] for name, column in zip(meta["fields"], values, strict=True) if len(column)}
+
+    def coverage(self) -> BaseGeometry:
+        """Union of the M_COVR polygons with CATCOV = 1 (a missing CATCOV counts as coverage)."""
+        geometries, catcov, _ = self.read(COVERAGE_LAYER, "CATCOV", polygons_only=True)
+        covered = (catcov == CATCOV_COVERAGE) | np.isnan(catcov)
+        return shapely.union_all(geometries[covered]) if covered.any() else shapely.Polygon()
+
+    def quality_zones(self) -> tuple[np.ndarray, np.ndarray]:
+        """M_QUAL polygons and their CATZOC (QUALITY_UNKNOWN where not given or not 1-6)."""
+        geometries, catzoc, _ = self.read(QUALITY_LAYER, "CATZOC", polygons_only=True)
+        quality = np.full(len(geometries), QUALITY_UNKNOWN)
+        known = np.isin(catzoc, list(ZOC_NAMES))
+        quality[known] = catzoc[known].astype(int)
+        return geometries, quality
+
+    def read(
+        self, layer: str, attribute: str | None, polygons_only: bool = False, required: bool = False
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        meta, _, wkb, values = self._raw(layer)
         fields = list(meta["fields"])
         if attribute is not None and attribute not in fields:
-            if polygons_only:
+            if required:
                 raise InputError(
                     f"{self.path}: layer {layer} has no depth attribute {attribute!r} "
                     f"(fields: {', '.join(fields)})"
                 )
-            attribute = None  # a hazard without VALSOU: its depth is unknown
+            attribute = None  # e.g. a hazard without VALSOU: its depth is unknown
         try:  # GEOS refuses some rings outright (unclosed, fewer than 4 points)
             geometries = shapely.from_wkb(wkb) if wkb is not None else np.array([], dtype=object)
         except shapely.errors.GEOSException as error:
             raise InputError(f"{self.path}: layer {layer} has a malformed geometry ({error})") from error
         value = np.full(len(geometries), np.nan)
         if attribute is not None:
-            try:  # nulls arrive as None in object columns: unknown depth
+            try:  # nulls arrive as None in object columns: unknown
                 column = values[fields.index(attribute)]
                 value = np.array(
                     [np.nan if v is None else v for v in column] if column.dtype == object else column,

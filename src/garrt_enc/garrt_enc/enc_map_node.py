@@ -1,9 +1,11 @@
-"""enc_map_node: publishes the navigable area for the configured charts, draught and geofilter.
+"""enc_map_node: publishes the navigable area for the configured charts, under-keel terms and geofilter.
 
 The area goes out on `navigable_area` with transient-local QoS, so a late subscriber still gets it
 (as with Nav2's map_server), with RViz markers on `navigable_area/markers`. Setting the draught,
-clearance, geofilter, simplification or charts at run time rebuilds and republishes. Bad input is
-reported on /diagnostics and in the log; the node stays up and keeps the last good area.
+any other under-keel term, geofilter, simplification or charts at run time rebuilds and republishes;
+so does a water level on `water_level` (std_msgs/Float64, m above chart datum) that differs from
+the applied one by more than `water_level_threshold_m`. Bad input is reported on /diagnostics and
+in the log; the node stays up and keeps the last good area.
 """
 
 from __future__ import annotations
@@ -16,6 +18,7 @@ from rclpy.callback_groups import MutuallyExclusiveCallbackGroup
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+from std_msgs.msg import Float64
 from visualization_msgs.msg import MarkerArray
 
 from garrt_enc.area_builder import build_navigable_area
@@ -25,6 +28,13 @@ from garrt_enc.chart_reader import read_charts
 from garrt_enc.ros_parameters import ParameterSpec, declare_parameters, parameter_values
 from garrt_enc.ros_runtime import run_node
 from garrt_enc.ros_status import NodeStatus
+from garrt_enc.under_keel import (
+    UNDER_KEEL_TERMS,
+    WATER_LEVEL_THRESHOLD_M,
+    WaterLevelGate,
+    under_keel_defaults,
+    under_keel_from_values,
+)
 from garrt_msgs.msg import NavigableArea as NavigableAreaMsg
 
 LATCHED = QoSProfile(
@@ -40,10 +50,14 @@ PARAMETERS = [
     ),
     ParameterSpec("synthetic", False, "use the embedded synthetic strait instead of chart_paths"),
     ParameterSpec("draught_m", 5.0, "own ship's draught, m", minimum=0.0, maximum=30.0),
+    *(  # the other under-keel terms, with the defaults of UnderKeelClearance
+        ParameterSpec(name, default, UNDER_KEEL_TERMS[name][0], *UNDER_KEEL_TERMS[name][1:])
+        for name, default in under_keel_defaults().items()
+    ),
     ParameterSpec(
-        "clearance_m",
-        0.5,
-        "under-keel clearance, m: navigable where DRVAL1 >= draught + clearance",
+        "water_level_threshold_m",
+        WATER_LEVEL_THRESHOLD_M,
+        "a level on the water_level topic rebuilds the area when it differs by more than this, m",
         minimum=0.0,
         maximum=30.0,
     ),
@@ -78,12 +92,26 @@ class EncMapNode(Node):
         self._chart_key: tuple[str, ...] | None = None
         self._chart = None
         self._rebuild_requested = True
+        self._water_level = WaterLevelGate()
+        self._measured_level_m: float | None = None  # from the topic; None: the parameter's
+        self.create_subscription(Float64, "water_level", self._on_water_level, 10)
         self.add_post_set_parameters_callback(self._on_parameters_set)
         # Its own callback group: parameter services stay responsive while an area is being built.
         self.create_timer(0.1, self._rebuild_if_requested, callback_group=MutuallyExclusiveCallbackGroup())
 
     def _on_parameters_set(self, params: list[Parameter]) -> None:
+        if any(p.name == "water_level_m" for p in params):
+            self._measured_level_m = None  # a level set by hand replaces the measured one
         if any(p.name in {spec.name for spec in PARAMETERS} for p in params):
+            self._rebuild_requested = True
+
+    def _on_water_level(self, msg: Float64) -> None:
+        if not math.isfinite(msg.data):
+            self.get_logger().warn(f"ignored a water level of {msg.data}", throttle_duration_sec=5.0)
+            return
+        self._water_level.threshold_m = self.get_parameter("water_level_threshold_m").value
+        if self._water_level.accept(msg.data):
+            self._measured_level_m = msg.data
             self._rebuild_requested = True
 
     def _rebuild_if_requested(self) -> None:
@@ -118,10 +146,11 @@ class EncMapNode(Node):
         origin = None
         if math.isfinite(values["origin_lat"]) and math.isfinite(values["origin_lon"]):
             origin = (values["origin_lat"], values["origin_lon"])
+        level = values["water_level_m"] if self._measured_level_m is None else self._measured_level_m
+        under_keel = under_keel_from_values(values, water_level_m=level)
         area, stats = build_navigable_area(
             self._chart,
-            draught_m=values["draught_m"],
-            clearance_m=values["clearance_m"],
+            under_keel,
             geofilter=tuple(geofilter) if geofilter else None,
             simplify_m=values["simplify_m"],
             hazard_buffer_m=values["hazard_buffer_m"],
@@ -129,10 +158,12 @@ class EncMapNode(Node):
         )
         stamp = self.get_clock().now().to_msg()
         self._area_publisher.publish(to_message(area, stamp))
+        self._water_level.applied_m = level
         self._marker_publisher.publish(area_markers(area, stamp))
-        self._status.ok(
-            f"navigable area for draught {area.draught_m:g} m + clearance {area.clearance_m:g} m: "
-            f"{area.area_m2 / 1e6:.2f} km2, {len(area.triangles)} triangles",
+        report = self._status.warn if self._chart.warnings else self._status.ok
+        report(
+            f"navigable area ({area.under_keel}): {area.area_m2 / 1e6:.2f} km2, {len(area.triangles)} triangles"
+            + "".join(f"; warning: {w}" for w in self._chart.warnings),
             seconds=f"{time.monotonic() - start:.3f}",
             origin=f"{area.frame.origin_lat:.6f}, {area.frame.origin_lon:.6f}",
             **{f"{stage}_s": f"{t:.3f}" for stage, t in stats.timings_s.items()},

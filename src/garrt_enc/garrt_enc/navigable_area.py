@@ -18,7 +18,7 @@ from garrt_enc.triangulation import triangulate
 
 @dataclass
 class NavigableArea:
-    """Water at least `draught_m + clearance_m` deep, with its constrained Delaunay triangulation."""
+    """Water deep enough for the own ship (`under_keel` says by which terms), with its triangulation."""
 
     frame: LocalFrame
     geometry: BaseGeometry  # (Multi)Polygon in local metres; holes are land, shoals and hazards
@@ -27,6 +27,7 @@ class NavigableArea:
     draught_m: float = 0.0
     clearance_m: float = 0.0
     source: str = ""
+    under_keel: str = ""  # the under-keel terms it was made with (UnderKeelClearance.describe)
 
     @classmethod
     def from_geometry(
@@ -36,11 +37,12 @@ class NavigableArea:
         draught_m: float = 0.0,
         clearance_m: float = 0.0,
         source: str = "",
+        under_keel: str = "",
     ) -> NavigableArea:
         """Triangulate a local-frame geometry into a NavigableArea."""
         geometry = shapely.make_valid(geometry) if not geometry.is_valid else geometry
         vertices, triangles = triangulate(geometry)
-        return cls(frame, geometry, vertices, triangles, draught_m, clearance_m, source)
+        return cls(frame, geometry, vertices, triangles, draught_m, clearance_m, source, under_keel)
 
     def __post_init__(self) -> None:
         shapely.prepare(self.geometry)

@@ -55,9 +55,8 @@ def plot_simulation(path: Path, record: SimRecord, setup: SimSetup, chart: Chart
     draw_depth_areas(ax, chart, frame, norm=Normalize(0.0, DEPTH_COLOUR_STRETCH * max(deepest, 1.0)))
     draw_land(ax, chart, frame)
     if record.area is not None:
-        required = record.area.draught_m + record.area.clearance_m
         ax.add_patch(PathPatch(polygon_path(record.area.geometry), facecolor="none", edgecolor="#08306b", lw=0.8,
-                               label=f"navigable, depth >= {required:g} m"))  # fmt: skip
+                               label="navigable area"))  # fmt: skip
     if record.density is not None:
         east, north = np.meshgrid(np.linspace(x0, x1, 300), np.linspace(y0, y1, 300))
         f = record.density.values_at(east.ravel(), north.ravel()).reshape(east.shape)

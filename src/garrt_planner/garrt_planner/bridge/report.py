@@ -6,7 +6,8 @@ used. Every own-ship state (5 per simulated second) is checked:
 - each target's domain (the 8 L x 3.2 L ellipse of garrt_planner.encounter.target_domain, centred on the
   target, along its course): the smallest scaled distance, below 1 inside;
 - the depth under the keel: the DRVAL1 of the depth areas under each point (the shallowest where
-  cells overlap) minus the draught, to be at least the clearance;
+  areas overlap) minus the draught; every point must lie in a depth area deep enough by the
+  scenario's under-keel rule (garrt_enc.under_keel);
 - the time from the first give-way risk (garrt_planner.encounter.colregs on the recorded states, sampled every
   RISK_SAMPLE_PERIOD_S) to the first evasive plan (status SUCCESS); negative when the planner, on its
   own AIS tracks, acted before the recorded states showed the risk.
@@ -29,6 +30,7 @@ from garrt_planner.bridge.suite_setup import SimSetup
 from garrt_planner.encounter.colregs import GIVE_WAY, assess
 from garrt_planner.encounter.kinematics import OwnShip, Vessel
 from garrt_planner.encounter.target_domain import domain_semi_axes
+from garrt_planner.planning.scenario import under_keel
 
 RISK_SAMPLE_PERIOD_S = 1.0  # the encounter is assessed at this spacing of the own track
 # A target's first recorded state can come a reporting period after the own ship's first one (the
@@ -50,10 +52,12 @@ def depth_along(own: np.ndarray, chart: ChartData, setup: SimSetup) -> dict:
     if len(chart.land):
         land_points, _ = shapely.STRtree(chart.land).query(points, predicate="intersects")
         on_land[land_points] = True
-    draught = setup.scenario.own_ship.draught_m
-    clearance = setup.scenario.chart["clearance_m"]
-    required = draught + clearance
-    dangerous = chart.hazards[~(chart.valsou >= required)]
+    terms = under_keel(setup.scenario)
+    draught = terms.draught_m
+    deep_parts, _ = chart.navigable_depth_areas(terms)
+    in_deep = np.zeros(len(points), bool)
+    in_deep[shapely.STRtree(deep_parts).query(points, predicate="intersects")[0]] = True
+    dangerous = chart.hazards[chart.dangerous_hazards(terms)]
     hazard_m = math.inf
     if len(dangerous) and len(own) > 1:
         line = shapely.LineString(np.column_stack([own[:, 2], own[:, 1]]))
@@ -64,13 +68,14 @@ def depth_along(own: np.ndarray, chart: ChartData, setup: SimSetup) -> dict:
     return {
         "min_depth_m": shallowest,
         "min_depth_under_keel_m": shallowest - draught,
-        "required_under_keel_m": clearance,
+        "required_under_keel_m": terms.clearance_m,
+        "under_keel": terms.describe(chart.has_quality_data),
         "at_t_s": float(own[k, 0] - setup.start_s) if charted.any() else None,
         "uncharted_points": int((~charted).sum()),
         "points_on_land": int(on_land.sum()),
-        "points_shallower_than_required": int((depth[charted] < required).sum()),
+        "points_shallower_than_required": int((charted & ~in_deep).sum()),
         "min_distance_to_dangerous_hazard_m": hazard_m,
-        "ok": bool(charted.all() and not on_land.any() and shallowest >= required),
+        "ok": bool(charted.all() and not on_land.any() and in_deep.all()),
     }
 
 

@@ -18,7 +18,7 @@ import numpy as np
 
 from garrt_enc.errors import InputError
 from garrt_enc.local_frame import LocalFrame
-from garrt_planner.planning.scenario import DENSITY_PAD_BANDWIDTHS, Scenario, density_origin
+from garrt_planner.planning.scenario import DENSITY_PAD_BANDWIDTHS, Scenario, density_origin, under_keel
 
 # The goal counts as reached within this many own-ship lengths (and the route's waypoints use it
 # as their acceptance radius): about the advance of a turn of a ship at its minimum turning radius.
@@ -91,11 +91,7 @@ def density_bbox(chart_bounds: tuple[float, float, float, float], scenario: Scen
 def enc_map_parameters(scenario: Scenario) -> dict[str, Any]:
     """enc_map_node's parameters for the scenario's chart and own draught (without the origin)."""
     chart = scenario.chart
-    enc: dict[str, Any] = {
-        "draught_m": float(scenario.own_ship.draught_m),
-        "clearance_m": float(chart["clearance_m"]),
-        "simplify_m": float(chart["simplify_m"]),
-    }
+    enc: dict[str, Any] = {**under_keel(scenario).as_parameters(), "simplify_m": float(chart["simplify_m"])}
     if chart.get("geofilter"):
         enc["geofilter"] = [float(v) for v in chart["geofilter"]]
     if chart.get("synthetic"):

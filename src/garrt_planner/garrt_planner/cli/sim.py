@@ -71,7 +71,12 @@ def _is_sim_report(path: Path) -> bool:
 
 def generate_history(chart: ChartData, scenario: Scenario, frame: LocalFrame, out: Path) -> Path:
     """Historical AIS traffic of the chart (all draught classes) written as NMEA to `out`."""
-    from garrt_ais_sim.historical_traffic import TrafficParams, generate_traffic, write_nmea
+    from garrt_ais_sim.historical_traffic import (
+        TrafficParams,
+        draught_class_water,
+        generate_traffic,
+        write_nmea,
+    )
     from garrt_ais_sim.traffic_cli import DEFAULT_DRAUGHT_CLASSES_M
     from garrt_enc.area_builder import build_navigable_area
 
@@ -79,7 +84,11 @@ def generate_history(chart: ChartData, scenario: Scenario, frame: LocalFrame, ou
     for draught in DEFAULT_DRAUGHT_CLASSES_M:
         try:
             area, _ = build_navigable_area(
-                chart, draught, geofilter=scenario.chart.get("geofilter"), simplify_m=5.0, origin=frame
+                chart,
+                draught_class_water(draught),
+                geofilter=scenario.chart.get("geofilter"),
+                simplify_m=5.0,
+                origin=frame,
             )
         except InputError:  # no water that deep: no vessels of that class
             continue

@@ -18,14 +18,17 @@ import shapely  # noqa: E402
 from garrt_enc.chart_plot import draw_depth_areas, draw_land, format_axes_km  # noqa: E402
 from garrt_enc.chart_reader import ChartData  # noqa: E402
 from garrt_enc.local_frame import LocalFrame  # noqa: E402
+from garrt_enc.under_keel import UnderKeelClearance  # noqa: E402
 from garrt_planner.density.grid import DensityGrid  # noqa: E402
 
 DENSITY_CMAP = "magma_r"
 F_SHOWN_FROM = 0.01  # F below this is left transparent so the chart shows through
 
 
-def _chart_layers(ax: plt.Axes, chart, frame: LocalFrame, region, min_depth_m: float) -> None:
-    draw_depth_areas(ax, chart, frame, min_drval1_m=min_depth_m, region=region)
+def _chart_layers(ax: plt.Axes, chart, frame: LocalFrame, region, min_depth_m: float | None) -> None:
+    """The chart's depth areas (those at least min_depth_m deep as charted, when given) and land."""
+    charted = None if min_depth_m is None else UnderKeelClearance(min_depth_m, 0.0, survey_uncertainty=False)
+    draw_depth_areas(ax, chart, frame, under_keel=charted, region=region)
     draw_land(ax, chart, frame, region=region)
 
 
@@ -56,7 +59,7 @@ def plot_draught_densities(
     if positions_east_north is not None:
         ax = axes.pop(0)
         if chart is not None:
-            _chart_layers(ax, chart, frame, region, -np.inf)
+            _chart_layers(ax, chart, frame, region, None)
         east, north = positions_east_north
         ax.plot(east, north, ".", markersize=1.0, color="#cb181d", alpha=0.5, zorder=3)
         ax.set_title(f"AIS positions in R and V\n{len(east):,} positions, any draught")

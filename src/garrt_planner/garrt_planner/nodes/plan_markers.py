@@ -1,5 +1,6 @@
 """RViz markers of a plan: the path, each waypoint's acceptance circle, the target domains now,
-and optionally the search tree. x = east, y = north (REP-103)."""
+the status message (with the under-keel terms of the water) at the path's start, and optionally the
+search tree. x = east, y = north (REP-103)."""
 
 from __future__ import annotations
 
@@ -18,6 +19,8 @@ PATH = ColorRGBA(r=0.9, g=0.2, b=0.1, a=1.0)
 ACCEPTANCE = ColorRGBA(r=0.9, g=0.6, b=0.1, a=0.8)
 DOMAIN = ColorRGBA(r=0.8, g=0.0, b=0.6, a=1.0)
 TREE = ColorRGBA(r=0.4, g=0.4, b=0.4, a=0.4)
+STATUS_TEXT = ColorRGBA(r=0.9, g=0.2, b=0.1, a=1.0)
+STATUS_TEXT_HEIGHT_M = 80.0
 
 
 def _marker(ns: str, marker_id: int, kind: int, color: ColorRGBA, width: float, stamp) -> Marker:
@@ -48,6 +51,11 @@ def plan_markers(result: PlanResult, targets: list[Vessel], stamp, with_tree: bo
             circle = _marker("plan/acceptance", k, Marker.LINE_STRIP, ACCEPTANCE, 3.0, stamp)
             circle.points = _points(_circle(waypoint.east, waypoint.north, waypoint.acceptance_radius))
             markers.append(circle)
+        status = _marker("plan/status", 0, Marker.TEXT_VIEW_FACING, STATUS_TEXT, 1.0, stamp)
+        status.scale.z = STATUS_TEXT_HEIGHT_M
+        status.text = f"{result.status.name}: {result.message}"
+        status.pose.position.x, status.pose.position.y = (float(v) for v in result.points[0])
+        markers.append(status)
     for k, target in enumerate(targets):
         domain = _marker("plan/target_domains", k, Marker.LINE_STRIP, DOMAIN, 4.0, stamp)
         domain.points = _points(np.asarray(domain_polygon(target, 0.0).exterior.coords))

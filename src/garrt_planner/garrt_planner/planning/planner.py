@@ -146,6 +146,8 @@ def plan(problem: PlanningProblem, params: PlannerParameters = PlannerParameters
     if not result.density_used and result.status != Status.INVALID_INPUT:
         reason = "no density" if problem.density is None else "w1 = 0"
         result.message += f" ({reason}: w1 has no effect, cost = w2 * length)"
+    if problem.area.under_keel and result.status != Status.INVALID_INPUT:
+        result.message += f"; water: {problem.area.under_keel}"  # which under-keel terms the area has
     result.planning_time_s = time.perf_counter() - start
     return result
 

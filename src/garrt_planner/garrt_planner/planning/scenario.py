@@ -20,6 +20,7 @@ from garrt_ais_sim.ais_records import KNOT_M_S
 from garrt_enc.errors import InputError
 from garrt_enc.local_frame import LocalFrame
 from garrt_enc.navigable_area import NavigableArea
+from garrt_enc.under_keel import UnderKeelClearance, under_keel_defaults
 from garrt_planner.encounter.kinematics import OwnShip, Vessel
 from garrt_planner.planning.planner import PlannerParameters, PlanningProblem
 from garrt_planner.search.rrt_star import SearchParameters
@@ -29,7 +30,7 @@ if TYPE_CHECKING:
 
 SYNTHETIC_CHARTS = ("strait",)
 
-# section -> {key: (kind, required)}; kinds: number, int, str, paths, box, range, point, points, targets
+# section -> {key: (kind, required)}; kinds: number, int, str, bool, paths, box, range, point, points
 _OWN_SHIP = {
     "lat": ("number", True),
     "lon": ("number", True),
@@ -54,6 +55,11 @@ _SCHEMA: dict[str, dict[str, tuple[str, bool]]] = {
         "cells": ("paths", False),
         "synthetic": ("str", False),
         "clearance_m": ("number", False),
+        "water_level_m": ("number", False),
+        "block_coefficient": ("number", False),
+        "squat_water": ("str", False),
+        "survey_uncertainty": ("bool", False),
+        "unassessed_survey": ("str", False),
         "geofilter": ("box", False),
         "simplify_m": ("number", False),
     },
@@ -85,7 +91,16 @@ PLANNER_DEFAULTS = {
     "step_m": 300.0,
     "seed": 1,
 }
-CHART_DEFAULTS = {"clearance_m": 0.5, "simplify_m": 0.0}
+# The chart section's under-keel terms (the squat speed is the own ship's speed), defaults from the core.
+CHART_UNDER_KEEL_KEYS = (
+    "clearance_m",
+    "water_level_m",
+    "block_coefficient",
+    "squat_water",
+    "survey_uncertainty",
+    "unassessed_survey",
+)
+CHART_DEFAULTS = {**{key: under_keel_defaults()[key] for key in CHART_UNDER_KEEL_KEYS}, "simplify_m": 0.0}
 DENSITY_PAD_BANDWIDTHS = 3.0  # the density grid reaches this far beyond the navigable area
 DENSITY_DEFAULTS = {"bandwidth_m": 200.0, "resolution_m": 50.0, "sog_kn": (0.5, 50.0)}
 
@@ -114,7 +129,7 @@ class GeoVessel:
 class Scenario:
     path: Path
     name: str
-    chart: dict[str, Any]  # cells (list of Path) or synthetic, clearance_m, geofilter, simplify_m
+    chart: dict[str, Any]  # cells (list of Path) or synthetic, under-keel terms, geofilter, simplify_m
     density: dict[str, Any] | None  # ais (list of Path) or grid (Path), bandwidth_m, resolution_m, sog_kn
     own_ship: GeoVessel
     goal: tuple[float, float]  # (lat, lon)
@@ -156,6 +171,10 @@ def _value(kind: str, value: Any, where: str, file: Path) -> Any:
     if kind == "str":
         if not isinstance(value, str):
             raise InputError(f"{file}: '{where}' must be a string, got {value!r}")
+        return value
+    if kind == "bool":
+        if not isinstance(value, bool):
+            raise InputError(f"{file}: '{where}' must be true or false, got {value!r}")
         return value
     if kind == "path":
         return _value("paths", [value], where, file)[0]
@@ -244,6 +263,10 @@ def load_scenario(path: str | Path) -> Scenario:
     name = data.get("name", file.stem)
     if not isinstance(name, str):
         raise InputError(f"{file}: 'name' must be a string, got {name!r}")
+    try:
+        _under_keel(chart, own)
+    except InputError as error:
+        raise InputError(f"{file}: 'chart': {error}") from error
     return Scenario(
         path=file,
         name=name,
@@ -270,6 +293,16 @@ def _check_planner(planner: dict, file: Path) -> None:
         raise InputError(f"{file}: 'planner.w1' and 'planner.w2' are both 0")
 
 
+def under_keel(scenario: Scenario) -> UnderKeelClearance:
+    """The under-keel terms: the own ship's draught and speed (for squat), the chart section's rest."""
+    return _under_keel(scenario.chart, scenario.own_ship)
+
+
+def _under_keel(chart: dict[str, Any], own: GeoVessel) -> UnderKeelClearance:
+    terms = {key: chart[key] for key in CHART_UNDER_KEEL_KEYS}
+    return UnderKeelClearance(draught_m=own.draught_m, speed_m_s=own.speed_kn * KNOT_M_S, **terms)
+
+
 def chart_paths(scenario: Scenario) -> list[Path]:
     """The chart files of a scenario (the embedded synthetic chart is written to the cache)."""
     if scenario.chart.get("synthetic"):
@@ -280,15 +313,14 @@ def chart_paths(scenario: Scenario) -> list[Path]:
 
 
 def load_area(scenario: Scenario, simplify: bool = True, origin: LocalFrame | None = None) -> NavigableArea:
-    """The navigable area for the own ship's draught + clearance (simplified unless told not to)."""
+    """The navigable area for the own ship's under-keel terms (simplified unless told not to)."""
     from garrt_enc.area_builder import build_navigable_area
     from garrt_enc.chart_reader import read_charts
 
     chart = read_charts(chart_paths(scenario))
     area, _ = build_navigable_area(
         chart,
-        scenario.own_ship.draught_m,
-        scenario.chart["clearance_m"],
+        under_keel(scenario),
         scenario.chart.get("geofilter"),
         scenario.chart["simplify_m"] if simplify else 0.0,
         origin=origin,
