@@ -11,7 +11,7 @@ from pyogrio import raw
 from pyproj import Transformer
 
 from data_paths import shared_data
-from garrt_enc.area_builder import build_navigable_area, union_of_tiles
+from garrt_enc.area_builder import PROJECTION_STEP_DEG, build_navigable_area, union_of_tiles
 from garrt_enc.chart_reader import read_charts
 from garrt_enc.errors import InputError
 from garrt_enc.local_frame import LocalFrame
@@ -69,7 +69,8 @@ def _expected_water(independent, required_m, frame, box=None):
         f"+proj=aeqd +lat_0={frame.origin_lat} +lon_0={frame.origin_lon} +datum=WGS84",
         always_xy=True,
     )
-    return shapely.transform(water, lambda xy: np.column_stack(to_local.transform(xy[:, 0], xy[:, 1])))
+    dense = shapely.segmentize(water, PROJECTION_STEP_DEG)  # lon/lat edges followed as the builder does
+    return shapely.transform(dense, lambda xy: np.column_stack(to_local.transform(xy[:, 0], xy[:, 1])))
 
 
 @pytest.mark.parametrize("draught_m", (0.5, *DRAUGHTS_M))  # 0.5 m: the dredged areas count too

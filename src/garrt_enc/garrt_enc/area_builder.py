@@ -30,6 +30,10 @@ HAZARD_QUAD_SEGS = 4  # 16-gon discs: within 2 % of the radius, few vertices
 METRES_PER_DEGREE_LAT = 111_320.0  # only to choose hazards near the water, never for geometry
 HAZARD_SEARCH_FACTOR = 1.1  # search a little beyond the buffer: the choice must never miss a hazard
 MIN_PART_AREA_M2 = 1.0  # slivers left by cropping (water lost, never added)
+# Edges straight in lon/lat are projected as polylines of steps at most this long (about 300 m), so
+# the area does not depend on where cells or zones happen to put vertices on them (a 3 km chord
+# bows by about 1 mm, a 300 m one by 0.01 mm).
+PROJECTION_STEP_DEG = 0.003
 
 
 @dataclass
@@ -193,11 +197,11 @@ def _crop(
             if is_box(region)
             else shapely.intersection(depth, region)
         )
-    water = close_seam_gaps(union_of_tiles(depth[~shapely.is_empty(depth)]), chart.seams)
+    water = close_seam_gaps(union_of_tiles(depth[~shapely.is_empty(depth)]), chart.seam_gaps)
     land = chart.land
     shapely.prepare(water)
     is_area = shapely.get_type_id(land) == shapely.GeometryType.POLYGON
-    obstacles = [frame.geometry_to_local(land[is_area & shapely.intersects(water, land)])]
+    obstacles = [_to_local(land[is_area & shapely.intersects(water, land)], frame)]
     if hazard_buffer_m > 0.0:  # land points and lines are islets and coastline: keep off them too
         # metres -> degrees of longitude, the larger of the two, at the water's highest latitude
         lat_deg = np.max(np.abs(np.asarray(water.bounds)[[1, 3]]))
@@ -211,8 +215,8 @@ def _crop(
         )
     else:
         areas = hazards[shapely.get_type_id(hazards) == shapely.GeometryType.POLYGON]
-        obstacles.append(frame.geometry_to_local(areas[shapely.intersects(water, areas)]))
-    water = frame.geometry_to_local(water)
+        obstacles.append(_to_local(areas[shapely.intersects(water, areas)], frame))
+    water = _to_local(water, frame)
     if not water.is_valid:  # parts cut along zones of confidence can pinch; projecting can cross them
         water = polygonal_part(shapely.make_valid(water))
     obstacles = np.concatenate(obstacles)
@@ -229,9 +233,9 @@ def _water_by_cell(water: BaseGeometry, chart: ChartData, frame: LocalFrame) -> 
     """Area of the (unsimplified) water inside the region each cell governs, m2, as chart.cells."""
     if len(chart.cells) == 1:
         return [float(water.area)]
-    return [
-        float(
-            shapely.intersection(water, frame.geometry_to_local(shapely.segmentize(cell.governed, 1e-3))).area
-        )
-        for cell in chart.cells
-    ]
+    return [float(shapely.intersection(water, _to_local(cell.governed, frame)).area) for cell in chart.cells]
+
+
+def _to_local(geometry, frame: LocalFrame):
+    """Lon/lat geometry (or array) in the local frame, its edges projected in PROJECTION_STEP_DEG steps."""
+    return frame.geometry_to_local(shapely.segmentize(geometry, PROJECTION_STEP_DEG))

@@ -53,7 +53,7 @@ class ChartData:
     zone_quality: np.ndarray = field(default_factory=lambda: np.array([], dtype=int))
     cells: tuple[CellCoverage, ...] = ()  # best-ranked first
     warnings: tuple[str, ...] = ()
-    seams: BaseGeometry | None = None  # strips along seams between cells where gaps are closed
+    seam_gaps: BaseGeometry | None = None  # gaps between neighbouring cells' coverages, bridged by water
 
     @property
     def bounds(self) -> tuple[float, float, float, float]:

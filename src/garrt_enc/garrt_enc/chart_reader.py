@@ -13,6 +13,7 @@ depth areas, with the depth in `depth_attribute`. Coordinates are returned in WG
 from __future__ import annotations
 
 import math
+import os
 import re
 from dataclasses import dataclass
 from pathlib import Path
@@ -84,7 +85,8 @@ def read_charts(paths: list[str | Path] | str | Path, depth_attribute: str = "DR
     paths = [paths] if isinstance(paths, str | Path) else list(paths)
     if not paths:
         raise InputError("no chart file given")
-    files = list(dict.fromkeys(p.resolve() if p.exists() else p for p in expand_chart_paths(paths)))
+    # absolute, not resolved: a symbolic link to a cell finds the update files beside the link
+    files = list(dict.fromkeys(Path(os.path.abspath(p)) for p in expand_chart_paths(paths)))
     return compose([read_cell(path, depth_attribute) for path in files])
 
 

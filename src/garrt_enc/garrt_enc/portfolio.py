@@ -8,7 +8,8 @@ the smaller the denominator, the better), then by usage band (DSID INTU: the hig
 detailed), then by name. Each cell governs its coverage minus the coverage of all better cells, so
 the governed regions never overlap and together make the union of the coverages. Where governed
 regions meet (a seam, e.g. two cells of one band side by side) gaps narrower than SEAM_GAP_DEG
-between their water are closed when the water is built, so no sliver of "land" runs along a seam.
+between their coverages are bridged when the water is built, so no sliver of "land" runs along a
+seam.
 """
 
 from __future__ import annotations
@@ -21,12 +22,14 @@ from shapely.geometry.base import BaseGeometry
 
 from garrt_enc.chart_data import CellCoverage, ChartData
 from garrt_enc.errors import InputError
+from garrt_enc.simplification import polygonal_part
 from garrt_enc.under_keel import QUALITY_UNKNOWN
 
 if TYPE_CHECKING:
     from garrt_enc.chart_reader import ChartCell
 
 SEAM_GAP_DEG = 1e-6  # about 0.1 m: gaps narrower than this along a seam are closed
+SEAM_OVERLAP_DEG = 1e-9  # about 0.1 mm: how far water carried across a gap reaches beyond it
 OVERLAP_DEG2 = 1e-12  # about 0.01 m2: coverages overlapping by less only touch
 MIN_ZONE_DEG2 = 1e-12  # remainders of a governed region outside its zones smaller than this are noise
 
@@ -69,7 +72,7 @@ def compose(cells: list[ChartCell]) -> ChartData:
         zone_quality=columns[8].astype(int),
         cells=tuple(summaries),
         warnings=tuple(warnings),
-        seams=_seams([s.governed for s in summaries]),
+        seam_gaps=_seam_gaps(summaries),
     )
 
 
@@ -91,16 +94,23 @@ def rank(cells: list[ChartCell]) -> list[ChartCell]:
     return sorted(cells, key=lambda c: (c.scale or np.inf, -(c.usage_band or 0), c.name))
 
 
-def close_seam_gaps(water: BaseGeometry, seams: BaseGeometry | None) -> BaseGeometry:
-    """The water (lon/lat) with gaps narrower than SEAM_GAP_DEG inside the seam strips filled."""
-    if seams is None or seams.is_empty or water.is_empty:
+def close_seam_gaps(water: BaseGeometry, gaps: BaseGeometry | None) -> BaseGeometry:
+    """The water (lon/lat) with the gaps between neighbouring coverages bridged where it lies on both sides.
+
+    A closing of the water near the gaps (grown by SEAM_GAP_DEG / 2 and shrunk back) fills gaps
+    narrower than SEAM_GAP_DEG that have water on both sides, and nothing where a shore meets the
+    seam; it is shrunk back SEAM_OVERLAP_DEG less, so that the fill overlaps the water on both
+    sides and joins it without the hairline that edges meeting only in floating point would leave.
+    """
+    if gaps is None or water.is_empty:
         return water
-    near = shapely.intersection(water, shapely.buffer(seams, SEAM_GAP_DEG))
+    near = shapely.intersection(water, shapely.buffer(gaps, SEAM_GAP_DEG))
+    radius = SEAM_GAP_DEG / 2
     closed = shapely.buffer(
-        shapely.buffer(near, SEAM_GAP_DEG / 2, join_style="mitre"), -SEAM_GAP_DEG / 2, join_style="mitre"
+        shapely.buffer(near, radius, join_style="mitre"), SEAM_OVERLAP_DEG - radius, join_style="mitre"
     )
-    gaps = shapely.intersection(shapely.difference(closed, water), seams)
-    return shapely.union(water, gaps) if not gaps.is_empty else water
+    fill = polygonal_part(shapely.intersection(closed, shapely.buffer(gaps, SEAM_OVERLAP_DEG)))
+    return polygonal_part(shapely.union(water, fill)) if not fill.is_empty else water
 
 
 def _governed_features(cell: ChartCell, governed: BaseGeometry) -> tuple[np.ndarray, ...]:
@@ -151,14 +161,18 @@ def _zones(cell: ChartCell, governed: BaseGeometry) -> tuple[np.ndarray, np.ndar
     return np.concatenate([zones, rest]), np.concatenate([quality, np.full(len(rest), QUALITY_UNKNOWN)])
 
 
-def _seams(governed: list[BaseGeometry]) -> BaseGeometry | None:
-    """Strips SEAM_GAP_DEG wide where the boundaries of two governed regions run together."""
-    regions = [g for g in governed if not g.is_empty]
+def _seam_gaps(cells: list[CellCoverage]) -> BaseGeometry | None:
+    """Where two governed regions' boundaries run within SEAM_GAP_DEG of each other and no cell
+    covers: the gaps (down to floating-point hairlines) along the seams between cells."""
+    regions = [cell.governed for cell in cells if not cell.governed.is_empty]
     if len(regions) < 2:
         return None
-    strips = [shapely.buffer(shapely.boundary(g), SEAM_GAP_DEG) for g in regions]
-    seams = [shapely.intersection(a, b) for i, a in enumerate(strips) for b in strips[i + 1 :]]
-    return shapely.union_all(seams)
+    strips = [shapely.buffer(shapely.boundary(region), SEAM_GAP_DEG) for region in regions]
+    seams = shapely.union_all(
+        [shapely.intersection(a, b) for i, a in enumerate(strips) for b in strips[i + 1 :]]
+    )
+    gaps = shapely.difference(seams, shapely.union_all([cell.coverage for cell in cells]))
+    return None if gaps.is_empty else gaps
 
 
 def _datum_warnings(cells: list[ChartCell]) -> list[str]:
