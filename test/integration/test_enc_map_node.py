@@ -1,9 +1,16 @@
-"""enc_map_node as a real process: latched navigable area, run-time draught changes, bad input."""
+"""enc_map_node as a real process: latched navigable area, run-time draught and water level
+changes, bad input."""
 
 from __future__ import annotations
 
+import json
+
+import numpy as np
 import pytest
+import shapely
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
+from pyproj import Transformer
+from std_msgs.msg import Float64
 from visualization_msgs.msg import MarkerArray
 
 from data_paths import shared_data
@@ -35,6 +42,8 @@ def test_late_subscriber_gets_the_area_and_a_new_draught_republishes(launch, pro
     assert len(shallow.triangles) % 3 == 0 and len(shallow.triangles) > 0
     markers = probe.wait_for_message(MarkerArray, "navigable_area/markers", qos=LATCHED)
     assert {m.ns for m in markers.markers} == {"navigable_area"}
+    assert [m.text for m in markers.markers if m.text] == [shallow.under_keel]
+    assert "survey CATZOC" in shallow.under_keel and shallow.clearance == 0.5  # the defaults of the core
 
     assert set_parameters(probe, "enc_map_node", draught_m=9.5)[0].successful
     deep = probe.wait_for_message(NavigableArea, "navigable_area", accept=lambda m: m.draught == 9.5)
@@ -64,4 +73,52 @@ def test_bad_input_is_reported_and_the_node_stays_up(launch, probe, tmp_path):
     assert set_parameters(probe, "enc_map_node", geofilter=GEOFILTER)[0].successful
     area = probe.wait_for_message(NavigableArea, "navigable_area")
     assert area.area > 0
+    assert node.alive, node.output()
+
+
+def _square_feature(lon, lat, side, depth_m):
+    ring = [[lon, lat], [lon + side, lat], [lon + side, lat + side], [lon, lat + side], [lon, lat]]
+    return {
+        "type": "Feature",
+        "properties": {"DRVAL1": depth_m},
+        "geometry": {"type": "Polygon", "coordinates": [ring]},
+    }
+
+
+def test_a_bank_navigable_at_high_water_only_switches_with_the_water_level_topic(launch, probe, tmp_path):
+    # a 20 m channel and a 6 m bank beside it; draught 6 m + the default clearance 0.5 m needs 6.5 m
+    channel, bank = (10.0, 55.0, 0.01, 20.0), (10.01, 55.0, 0.01, 6.0)
+    chart = tmp_path / "bank.geojson"
+    features = [_square_feature(*channel), _square_feature(*bank)]
+    chart.write_text(json.dumps({"type": "FeatureCollection", "features": features}))
+    to_local = Transformer.from_crs(
+        "EPSG:4326", "+proj=aeqd +lat_0=55.0 +lon_0=10.0 +datum=WGS84", always_xy=True
+    )
+
+    def area_m2(lon, lat, side, _):
+        square = shapely.segmentize(shapely.box(lon, lat, lon + side, lat + side), 1e-4)
+        return shapely.transform(
+            square, lambda xy: np.column_stack(to_local.transform(xy[:, 0], xy[:, 1]))
+        ).area
+
+    low_m2, high_m2 = area_m2(*channel), area_m2(*channel) + area_m2(*bank)
+    parameters = {"chart_paths": [str(chart)], "draught_m": 6.0, "simplify_m": 0.0, "origin_lat": 55.0,
+                  "origin_lon": 10.0}  # fmt: skip
+    node = launch("garrt_enc", "enc_map_node", parameters=parameters)
+    areas = probe.collect(NavigableArea, "navigable_area", LATCHED)
+    probe.spin_until(lambda: areas, 30.0, "the first navigable area")
+    assert areas[-1].area == pytest.approx(low_m2, rel=1e-6) and "water level" not in areas[-1].under_keel
+
+    level = probe.node.create_publisher(Float64, "water_level", 10)
+    probe.wait_for_subscribers(level)
+    level.publish(Float64(data=1.0))  # 6 + 1 >= 6.5: the bank is water now
+    probe.spin_until(lambda: areas[-1].area == pytest.approx(high_m2, rel=1e-6), 15.0, "the high-water area")
+    assert "+ water level 1 >=" in areas[-1].under_keel
+    count = len(areas)
+    level.publish(Float64(data=1.05))  # within the 0.1 m threshold: no new area
+    with pytest.raises(TimeoutError):
+        probe.spin_until(lambda: len(areas) > count, 2.0, "an area that should not come")
+    level.publish(Float64(data=-0.2))  # 6 - 0.2 < 6.5: the bank dries out of reach again
+    probe.spin_until(lambda: areas[-1].area == pytest.approx(low_m2, rel=1e-6), 15.0, "the low-water area")
+    assert "- water level 0.2 >=" in areas[-1].under_keel
     assert node.alive, node.output()
