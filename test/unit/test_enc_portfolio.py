@@ -159,7 +159,7 @@ def _halves(layers, tmp_path, gap_deg=0.0):
     return paths
 
 
-@pytest.mark.parametrize("gap_deg", [0.0, 2e-7], ids=["exact", "2cm-gap"])
+@pytest.mark.parametrize("gap_deg", [0.0, 2e-7, 7e-7], ids=["exact", "2cm-gap", "6cm-gap"])
 def test_two_cells_cut_from_one_join_into_the_original(cell, layers, tmp_path, gap_deg):
     original, _ = build_navigable_area(read_charts(cell), TERMS, hazard_buffer_m=0.0)
     chart = read_charts(_halves(layers, tmp_path, gap_deg))

@@ -97,18 +97,16 @@ def rank(cells: list[ChartCell]) -> list[ChartCell]:
 def close_seam_gaps(water: BaseGeometry, gaps: BaseGeometry | None) -> BaseGeometry:
     """The water (lon/lat) with the gaps between neighbouring coverages bridged where it lies on both sides.
 
-    A closing of the water near the gaps (grown by SEAM_GAP_DEG / 2 and shrunk back) fills gaps
+    A closing of the water near the gaps (grown by SEAM_GAP_DEG / 2, shrunk back) fills gaps
     narrower than SEAM_GAP_DEG that have water on both sides, and nothing where a shore meets the
-    seam; it is shrunk back SEAM_OVERLAP_DEG less, so that the fill overlaps the water on both
+    seam. The fill is kept in the gaps grown by SEAM_OVERLAP_DEG, so it overlaps the water on both
     sides and joins it without the hairline that edges meeting only in floating point would leave.
     """
     if gaps is None or water.is_empty:
         return water
     near = shapely.intersection(water, shapely.buffer(gaps, SEAM_GAP_DEG))
     radius = SEAM_GAP_DEG / 2
-    closed = shapely.buffer(
-        shapely.buffer(near, radius, join_style="mitre"), SEAM_OVERLAP_DEG - radius, join_style="mitre"
-    )
+    closed = shapely.buffer(shapely.buffer(near, radius, join_style="mitre"), -radius, join_style="mitre")
     fill = polygonal_part(shapely.intersection(closed, shapely.buffer(gaps, SEAM_OVERLAP_DEG)))
     return polygonal_part(shapely.union(water, fill)) if not fill.is_empty else water
 
