@@ -115,10 +115,18 @@ def test_a_bank_navigable_at_high_water_only_switches_with_the_water_level_topic
     probe.spin_until(lambda: areas[-1].area == pytest.approx(high_m2, rel=1e-6), 15.0, "the high-water area")
     assert "+ water level 1 >=" in areas[-1].under_keel
     count = len(areas)
+    level.publish(Float64(data=float("nan")))  # ignored, with a warning
     level.publish(Float64(data=1.05))  # within the 0.1 m threshold: no new area
     with pytest.raises(TimeoutError):
         probe.spin_until(lambda: len(areas) > count, 2.0, "an area that should not come")
     level.publish(Float64(data=-0.2))  # 6 - 0.2 < 6.5: the bank dries out of reach again
     probe.spin_until(lambda: areas[-1].area == pytest.approx(low_m2, rel=1e-6), 15.0, "the low-water area")
     assert "- water level 0.2 >=" in areas[-1].under_keel
+    assert node.alive and "ignored a water level of nan" in node.output(), node.output()
+    refused = set_parameters(probe, "enc_map_node", block_coefficient=1.5)[0]
+    assert not refused.successful and "block_coefficient" in refused.reason
+    assert set_parameters(probe, "enc_map_node", squat_water="canal")[0].successful
+    _diagnostic(
+        probe, lambda s: s.level == DiagnosticStatus.ERROR and "squat_water must be one of" in s.message
+    )
     assert node.alive, node.output()

@@ -255,6 +255,10 @@ def _config_scenario(tmp_path: Path, **edits) -> Path:
         ({"targets": {"mmsi": 1}}, r"'targets' must be a list"),
         ({"planner__max_iterations": 1.5}, r"'planner\.max_iterations' must be an integer"),
         ({"chart": {"synthetic": "straight"}}, r"unknown 'chart\.synthetic' 'straight'; did you mean 'strait'"),
+        ({"chart__block_coefficient": 1.5}, r"'chart': block_coefficient must be in \[0, 1\], got 1\.5"),
+        ({"chart__squat_water": "canal"}, r"'chart': squat_water must be one of open, confined, got 'canal'"),
+        ({"chart__survey_uncertainty": "yes"}, r"'chart\.survey_uncertainty' must be true or false, got 'yes'"),
+        ({"chart__water_leval_m": 1.0}, r"unknown key 'chart\.water_leval_m'; did you mean 'water_level_m'"),
     ],
 )  # fmt: skip
 def test_scenario_with_missing_or_mistyped_keys(tmp_path, edits, pattern):
