@@ -98,50 +98,25 @@ def read_cell(path: str | Path, depth_attribute: str = "DRVAL1") -> ChartCell:
     is_s57 = bool(S57_CELL_SUFFIX.search(path.name))
     reader = _LayerReader(path, S57_OPEN_OPTIONS if is_s57 else {}, repair=is_s57)
     layers = reader.layers()
-    depth_names = [name for name in DEPTH_AREA_LAYERS if name in layers]
-    others = sorted(layers - NOT_DEPTH_LAYERS)
-    if not depth_names:
-        if len(others) != 1 or is_s57:
-            raise InputError(
-                f"{path}: no depth area layer ({', '.join(DEPTH_AREA_LAYERS)}, or one other layer "
-                f"beside land, hazards and metadata) in {sorted(layers)}"
-            )
-        depth_names = others  # a file of depth polygons, e.g. GeoJSON, with optional S-57 named layers
-    depth = [reader.read(name, depth_attribute, polygons_only=True, required=True) for name in depth_names]
-    depth_geoms, drval1, depth_layers = (np.concatenate(x) for x in zip(*depth, strict=True))
-    if len(depth_geoms) == 0:
-        raise InputError(f"{path}: the depth area layers {depth_names} hold no polygons")
+    depth_geoms, drval1, depth_layers = _depth_areas(reader, layers, depth_attribute, is_s57)
     land = reader.read(LAND_LAYER, None)[0] if LAND_LAYER in layers else _empty()[0]
     hazards = [reader.read(name, "VALSOU") for name in HAZARD_LAYERS if name in layers]
     hazard_geoms, valsou, hazard_layers = (
         (np.concatenate(x) for x in zip(*hazards, strict=True)) if hazards else _empty()
     )
     metadata = reader.metadata() if METADATA_LAYER in layers else {}
+    _check_horizontal_datum(path, metadata)
     name = Path(str(metadata.get("DSID_DSNM") or path.name)).stem
-    warnings = []
     if COVERAGE_LAYER in layers:
         coverage, coverage_source = reader.coverage(), "M_COVR"
-        if coverage.is_empty:
-            warnings.append(f"{name}: its coverage (M_COVR, CATCOV = 1) is empty: the cell is not used")
     else:
-        extent = np.concatenate(
-            [depth_geoms, land[shapely.get_type_id(land) == shapely.GeometryType.POLYGON]]
-        )
-        coverage, coverage_source = shapely.union_all(extent), "data extent"
-        if is_s57:
-            warnings.append(
-                f"{name}: no M_COVR: its coverage is taken as the extent of its depth areas and land"
-            )
+        polygons = land[shapely.get_type_id(land) == shapely.GeometryType.POLYGON]
+        coverage, coverage_source = shapely.union_all(np.concatenate([depth_geoms, polygons])), "data extent"
     zones, zone_quality = reader.quality_zones() if QUALITY_LAYER in layers else (None, np.array([], int))
     updates_applied = _integer(metadata.get("DSID_UPDN"))
+    warnings = _coverage_warnings(name, coverage, coverage_source, is_s57)
     if is_s57:
-        warnings.extend(_update_warnings(path, name, updates_applied))
-    horizontal_datum = _integer(metadata.get("DSPM_HDAT"))
-    if horizontal_datum is not None and horizontal_datum != WGS84_HDAT:
-        raise InputError(
-            f"{path}: horizontal datum DSPM_HDAT = {horizontal_datum}, not WGS 84 ({WGS84_HDAT}): "
-            "its positions would be misplaced"
-        )
+        warnings += _update_warnings(path, name, updates_applied)
     return ChartCell(
         path=path,
         name=name,
@@ -162,6 +137,43 @@ def read_cell(path: str | Path, depth_attribute: str = "DRVAL1") -> ChartCell:
         updates_applied=updates_applied,
         warnings=tuple(warnings),
     )
+
+
+def _depth_areas(
+    reader: _LayerReader, layers: set[str], depth_attribute: str, is_s57: bool
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """DEPARE and DRGARE, or the one layer of a plain depth file: (polygons, depths, layer names)."""
+    depth_names = [name for name in DEPTH_AREA_LAYERS if name in layers]
+    others = sorted(layers - NOT_DEPTH_LAYERS)
+    if not depth_names:
+        if len(others) != 1 or is_s57:
+            raise InputError(
+                f"{reader.path}: no depth area layer ({', '.join(DEPTH_AREA_LAYERS)}, or one other layer "
+                f"beside land, hazards and metadata) in {sorted(layers)}"
+            )
+        depth_names = others  # a file of depth polygons, e.g. GeoJSON, with optional S-57 named layers
+    depth = [reader.read(name, depth_attribute, polygons_only=True, required=True) for name in depth_names]
+    geometries, drval1, names = (np.concatenate(x) for x in zip(*depth, strict=True))
+    if len(geometries) == 0:
+        raise InputError(f"{reader.path}: the depth area layers {depth_names} hold no polygons")
+    return geometries, drval1, names
+
+
+def _check_horizontal_datum(path: Path, metadata: dict[str, object]) -> None:
+    datum = _integer(metadata.get("DSPM_HDAT"))
+    if datum is not None and datum != WGS84_HDAT:
+        raise InputError(
+            f"{path}: horizontal datum DSPM_HDAT = {datum}, not WGS 84 ({WGS84_HDAT}): "
+            "its positions would be misplaced"
+        )
+
+
+def _coverage_warnings(name: str, coverage: BaseGeometry, source: str, is_s57: bool) -> list[str]:
+    if coverage.is_empty:
+        return [f"{name}: its coverage (M_COVR, CATCOV = 1) is empty: the cell is not used"]
+    if is_s57 and source != "M_COVR":
+        return [f"{name}: no M_COVR: its coverage is taken as the extent of its depth areas and land"]
+    return []
 
 
 def _update_warnings(path: Path, name: str, applied: int | None) -> list[str]:

@@ -45,13 +45,14 @@ PARAMETERS = [
     ParameterSpec(
         "chart_paths",
         [],
-        "S-57 cells (.000, updates beside them applied) or GeoPackage/GeoJSON depth areas",
+        "S-57 cells (.000, updates beside them applied), folders of cells, exchange sets (ENC_ROOT, "
+        "CATALOG.031) or GeoPackage/GeoJSON depth areas",
         array_type=Parameter.Type.STRING_ARRAY,
     ),
     ParameterSpec("synthetic", False, "use the embedded synthetic strait instead of chart_paths"),
-    ParameterSpec("draught_m", 5.0, "own ship's draught, m", minimum=0.0, maximum=30.0),
+    ParameterSpec("draught_m", 5.0, *UNDER_KEEL_TERMS["draught_m"]),
     *(  # the other under-keel terms, with the defaults of UnderKeelClearance
-        ParameterSpec(name, default, UNDER_KEEL_TERMS[name][0], *UNDER_KEEL_TERMS[name][1:])
+        ParameterSpec(name, default, *UNDER_KEEL_TERMS[name])
         for name, default in under_keel_defaults().items()
     ),
     ParameterSpec(

@@ -79,13 +79,12 @@ class UnderKeelClearance:
     def __post_init__(self) -> None:
         for name in ("draught_m", "clearance_m", "water_level_m", "speed_m_s", "block_coefficient"):
             value = getattr(self, name)
-            _, low, high = UNDER_KEEL_TERMS[name]
             if isinstance(value, bool) or not isinstance(value, int | float) or not math.isfinite(value):
                 raise InputError(f"{name} must be a finite number, got {value!r}")
-            if name != "water_level_m" and value < 0.0:
+            if name != "water_level_m" and value < 0.0:  # the water may stand below chart datum
                 raise InputError(f"{name} must be a finite value >= 0, got {value}")
-            if name == "block_coefficient" and value > high:
-                raise InputError(f"block_coefficient must be in [0, 1], got {value}")
+        if self.block_coefficient > UNDER_KEEL_TERMS["block_coefficient"][2]:
+            raise InputError(f"block_coefficient must be in [0, 1], got {self.block_coefficient}")
         _choice("squat_water", self.squat_water, BARRASS_K)
         _choice("unassessed_survey", self.unassessed_survey, UNASSESSED_POLICIES)
 
