@@ -1,11 +1,15 @@
 """Random planning queries on the real Chesapeake chart, each plan checked by the independent verifier.
 
 Each query: a draught class, a start and a goal drawn uniformly in the water navigable for it
-(3-12 km apart), a random own course, and 0-3 targets (some placed on the straight line ahead and
-coming the other way or crossing, so that they are at risk). The plan is made on the SIMPLIFIED area
-and verified against the UNSIMPLIFIED area of the same chart (garrt_planner.planning.verify.verify_points:
-legs in water at least draught + clearance deep, never in a target's domain, COLREGs side, turns).
-Writes bench/results/verify.json (counts by status, violations, planning-time percentiles, time).
+(3-12 km apart), a random own course up to 60 degrees off the goal, a ship of 50-300 m turning at
+100-800 m, and 0-3 targets (some placed on the straight line ahead and coming the other way or
+crossing, so that they are at risk). The plan is made on the SIMPLIFIED area and verified against the
+UNSIMPLIFIED area of the same chart (garrt_planner.planning.verify.verify_waypoints: the swept track
+rebuilt from the waypoints, the hull at half the beam in water at least draught + clearance deep,
+turns no tighter than the turning radius, never in a target's domain, COLREGs sides), and then sailed
+by the simulated own ship (its hull in the water, its track within the plan's cross-track allowance).
+Writes bench/results/verify.json (counts by status, violations, simulated groundings and strays,
+planning-time percentiles, time).
 
     python bench/verify_random_queries.py [--queries 1000] [--seed 1]
 """
@@ -30,7 +34,7 @@ for _package in ("garrt_enc", "garrt_ais_sim", "garrt_planner"):
 
 from garrt_planner.encounter.kinematics import OwnShip, Vessel  # noqa: E402
 from garrt_planner.planning.planner import PlannerParameters, PlanningProblem, Status, plan  # noqa: E402
-from garrt_planner.planning.verify import verify_points  # noqa: E402
+from garrt_planner.planning.verify import check_simulated, verify_waypoints  # noqa: E402
 from garrt_planner.search.rrt_star import SearchParameters  # noqa: E402
 
 CELL = (
@@ -92,12 +96,11 @@ def random_query(areas: dict, rng: np.random.Generator, index: int):
     simplified, raw = areas[draught]
     start, goal = _pair(simplified, rng)
     heading = math.atan2(*(goal - start))  # east, north -> course from north
-    course = (heading + rng.uniform(-1.0, 1.0)) % (2 * math.pi)
+    course = (heading + math.radians(rng.uniform(-60.0, 60.0))) % (2 * math.pi)
     speed = rng.uniform(6.0, 14.0) * KNOT
-    length = float(rng.uniform(80.0, 250.0))
-    own = OwnShip(
-        float(start[0]), float(start[1]), course, speed, length, 0, draught, float(rng.uniform(200.0, 800.0))
-    )
+    length = float(rng.uniform(50.0, 300.0))
+    turning_radius = float(rng.uniform(100.0, 800.0))
+    own = OwnShip(float(start[0]), float(start[1]), course, speed, length, 0, draught, turning_radius)
     targets = []
     for k in range(int(rng.integers(0, 4))):
         t_length = float(rng.uniform(50.0, 250.0))
@@ -122,7 +125,8 @@ def run_queries(areas: dict, count: int, seed: int = 1, progress: bool = True, s
     rng = np.random.default_rng(seed)
     statuses: Counter = Counter()
     violations: list[dict] = []
-    planning_times, at_risk_queries = [], 0
+    simulated: list[dict] = []
+    planning_times, at_risk_queries, clearances = [], 0, []
     start = time.perf_counter()
     for i in range(count):
         simplified, raw, own, goal, targets = random_query(areas, rng, i)
@@ -133,8 +137,15 @@ def run_queries(areas: dict, count: int, seed: int = 1, progress: bool = True, s
         planning_times.append(result.planning_time_s)
         at_risk_queries += any(a.at_risk for a in result.assessments)
         if result.status in FOLLOWABLE:
-            found = verify_points(result.points, own, goal, raw.geometry, targets, result.status.name)
-            violations += [{"query": i, "status": result.status.name, "violation": str(v)} for v in found]
+            rows, status = result.waypoint_rows, result.status.name
+            check = verify_waypoints(rows, result.turning_radius_m, own, goal, raw.geometry, targets, status)
+            violations += [{"query": i, "status": status, "violation": str(v)} for v in check.violations]
+            allowance = result.lateral_margin_m - 0.5 * own.beam
+            sailed = check_simulated(rows, own, raw.geometry, allowance)
+            simulated += [{"query": i, "violation": str(v)} for v in sailed.violations]
+            clearances.append(
+                (check.min_clearance_m, sailed.min_clearance_m, sailed.max_deviation_m / allowance)
+            )
         if progress and (i + 1) % 50 == 0:
             print(f"verify_random_queries: {i + 1}/{count}, {len(violations)} violation(s), "
                   f"{dict(statuses)}", file=sys.stderr, flush=True)  # fmt: skip
@@ -152,6 +163,11 @@ def run_queries(areas: dict, count: int, seed: int = 1, progress: bool = True, s
         "verified_plans": sum(statuses[s.name] for s in FOLLOWABLE),
         "violations": len(violations),
         "violation_examples": violations[:20],
+        "simulated_groundings": sum("water" in v["violation"] for v in simulated),
+        "simulated_strays_beyond_allowance": sum("strays" in v["violation"] for v in simulated),
+        "simulated_examples": simulated[:20],
+        "least_clearance_m": {"planned": _least(clearances, 0), "simulated": _least(clearances, 1)},
+        "largest_deviation_over_allowance": max((c[2] for c in clearances), default=None),
         "planning_time_s": {
             "median": float(np.median(times)),
             "p99": float(np.percentile(times, 99)),
@@ -161,6 +177,10 @@ def run_queries(areas: dict, count: int, seed: int = 1, progress: bool = True, s
         },
         "seconds": time.perf_counter() - start,
     }
+
+
+def _least(rows: list[tuple], k: int) -> float | None:
+    return min((r[k] for r in rows), default=None)
 
 
 def main() -> int:
@@ -174,8 +194,16 @@ def main() -> int:
     summary = run_queries(areas, args.queries, args.seed)
     args.out.parent.mkdir(parents=True, exist_ok=True)
     args.out.write_text(json.dumps(summary, indent=1) + "\n")
-    print(json.dumps({k: summary[k] for k in ("statuses", "violations", "planning_time_s", "seconds")}))
-    return 1 if summary["violations"] else 0
+    keys = (
+        "statuses",
+        "violations",
+        "simulated_groundings",
+        "simulated_strays_beyond_allowance",
+        "planning_time_s",
+        "seconds",
+    )
+    print(json.dumps({k: summary[k] for k in keys}))
+    return 1 if summary["violations"] or summary["simulated_groundings"] else 0
 
 
 if __name__ == "__main__":

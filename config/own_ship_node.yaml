@@ -12,7 +12,6 @@ own_ship_node:
     turning_radius_m: 400.0
     nomoto_time_constant_s: 20.0
     lookahead_m: 450.0
-    route_acceptance_radius_m: 300.0
     nominal_route_latlon: [55.49998, 10.43670, 55.49841, 10.44937, 55.49743, 10.46203, 55.49743, 10.47468,
                            55.49842, 10.48734, 55.50000, 10.50000, 55.50158, 10.51266, 55.50256, 10.52532]
     origin_lat: 55.5

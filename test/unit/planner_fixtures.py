@@ -12,7 +12,7 @@ from garrt_enc.navigable_area import NavigableArea
 from garrt_planner.density.grid import DensityGrid
 from garrt_planner.encounter.kinematics import OwnShip, Vessel
 from garrt_planner.planning.planner import PlannerParameters, PlanningProblem
-from garrt_planner.planning.verify import verify_points
+from garrt_planner.planning.verify import verify_waypoints
 from garrt_planner.search.rrt_star import SearchParameters
 
 FRAME = LocalFrame(55.5, 10.5)
@@ -61,10 +61,25 @@ def problem(area, own, goal, targets=(), density=None, plan_without_risk=True) -
     return PlanningProblem(area, own, goal, list(targets), density, plan_without_risk=plan_without_risk)
 
 
+def sailed(result, speed: float, spacing_m: float = 2.0) -> tuple[np.ndarray, np.ndarray]:
+    """(east, north) positions along the track a ship sails through the plan's waypoints (rebuilt from
+    the waypoints by garrt_ais_sim's contract geometry, not the planner's) and their times."""
+    from garrt_ais_sim.track_geometry import sample_track, waypoint_track
+
+    north_east, along = sample_track(waypoint_track(result.waypoint_rows), spacing_m)
+    return north_east[:, ::-1], along / speed
+
+
+def polyline_rows(points) -> np.ndarray:
+    """(k, 3) waypoint rows [north, east, 0] of an (east, north) polyline: corners turned on the spot."""
+    points = np.asarray(points, float)
+    return np.column_stack([points[:, 1], points[:, 0], np.zeros(len(points))])
+
+
 def assert_verified(prob: PlanningProblem, result) -> None:
-    """The independent verifier finds nothing wrong with the plan."""
-    assert result.points is not None, result.message
-    violations = verify_points(
-        result.points, prob.own_ship, prob.goal, prob.area.geometry, prob.targets, result.status.name
-    )
-    assert violations == [], [str(v) for v in violations]
+    """The independent verifier finds nothing wrong with the plan: its swept track at half the beam in
+    the water, its turns no tighter than the turning radius, clear of the targets."""
+    assert result.waypoints, result.message
+    check = verify_waypoints(result.waypoint_rows, result.turning_radius_m, prob.own_ship, prob.goal,
+                             prob.area.geometry, prob.targets, result.status.name)  # fmt: skip
+    assert check.violations == [], [str(v) for v in check.violations]

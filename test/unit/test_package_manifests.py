@@ -28,6 +28,7 @@ ROSDEP_KEYS = {
     "rosbags": "python3-rosbags-pip",
     "pyarrow": "python3-pyarrow",
     "dask": "python3-dask",
+    "numba": "python3-numba",
 }
 
 

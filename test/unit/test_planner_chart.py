@@ -13,7 +13,7 @@ from hypothesis import strategies as st
 from data_paths import shared_data
 from garrt_planner.encounter.kinematics import OwnShip, Vessel
 from garrt_planner.planning.planner import PlannerParameters, PlanningProblem, Status, plan
-from garrt_planner.planning.verify import verify_points
+from garrt_planner.planning.verify import verify_waypoints
 from garrt_planner.search.rrt_star import SearchParameters
 
 GEOFILTER = (-76.50, 38.60, -76.38, 38.84)
@@ -46,13 +46,19 @@ def test_random_plans_on_the_real_chart_pass_the_verifier(areas, seed, course, w
         w1=0.0, search=SearchParameters(max_iterations=2500, time_budget_s=None, seed=seed)
     )
     result = plan(problem, params)
-    assert result.status in (Status.SUCCESS, Status.NO_RISK, Status.NO_PATH, Status.STAND_ON), result.message
-    if result.status == Status.NO_PATH:
+    assert result.status in (
+        Status.SUCCESS,
+        Status.NO_RISK,
+        Status.NO_PATH,
+        Status.STAND_ON,
+        Status.START_NOT_NAVIGABLE,
+        Status.GOAL_NOT_NAVIGABLE,
+    ), result.message
+    if result.status in (Status.NO_PATH, Status.START_NOT_NAVIGABLE, Status.GOAL_NOT_NAVIGABLE):
         assert result.points is None and result.waypoints == []
         return
-    if result.status == Status.STAND_ON and result.iterations == 0:  # keeps to the (straight) nominal route
-        assert np.allclose(result.points, [start, goal]) and raw.covers_segments(start, goal).all()
-        return
-    violations = verify_points(result.points, own, tuple(goal), raw.geometry, targets, result.status.name)
-    assert violations == [], [str(v) for v in violations]
+    check = verify_waypoints(result.waypoint_rows, result.turning_radius_m, own, tuple(goal), raw.geometry,
+                             targets, result.status.name)  # fmt: skip
+    assert check.violations == [], [str(v) for v in check.violations]
+    assert check.min_clearance_m >= 0.0
     assert result.cost == pytest.approx(result.length_m)

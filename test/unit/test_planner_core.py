@@ -8,7 +8,18 @@ from planner_fixtures import assert_verified, channel_area, lane_density, own_sh
 
 from garrt_planner.planning.planner import Status, plan
 from garrt_planner.search.exact_shortest_path import shortest_path
-from garrt_planner.search.objective import PathCost
+from garrt_planner.search.motion_validator import (
+    CHORD_ERROR_M,
+    MotionValidator,
+    default_cross_track_allowance,
+)
+from garrt_planner.search.objective import grounding_aware_objective
+from garrt_planner.search.shortcut import path_cost
+
+
+def _margin(own) -> float:
+    """How far the planner keeps its track from unsafe water, from its documented terms."""
+    return 0.5 * own.beam + default_cross_track_allowance(own) + CHORD_ERROR_M
 
 
 @pytest.fixture(scope="module")
@@ -17,11 +28,13 @@ def area():
 
 
 def test_path_around_an_island_is_verified_and_near_the_exact_optimum(area):
-    prob = problem(area, own_ship(), (1000.0, 11500.0))
+    prob = problem(area, own_ship(turning_radius=0.0), (1000.0, 11500.0))
     result = plan(prob, params(iterations=6000, w1=0.0))
     assert result.status == Status.NO_RISK
     assert_verified(prob, result)
-    optimum, _ = shortest_path(area.geometry, prob.own_ship.position, np.array(prob.goal))
+    # the shortest path through the water at the track's margin (no turning limit)
+    water = area.geometry.buffer(-_margin(prob.own_ship))
+    optimum, _ = shortest_path(water, prob.own_ship.position, np.array(prob.goal))
     assert optimum <= result.length_m <= 1.02 * optimum
     assert result.first_solution_s is not None and result.first_solution_s < 0.5
     assert [c for _, c in result.trace] == sorted((c for _, c in result.trace), reverse=True)
@@ -46,26 +59,22 @@ def test_density_pulls_the_path_into_the_lane():
     area = channel_area(width=3000.0, island=False)
     density = lane_density(area, lane_east=2400.0)
     prob = problem(area, own_ship(east=1500.0), (1500.0, 11500.0), density=density)
-    weighted = plan(prob, params(iterations=4000, w1=1.0, w2=0.2))
+    weighted = plan(prob, params(iterations=8000, w1=1.0, w2=0.2))
     shortest = plan(prob, params(iterations=4000, w1=0.0))
     assert weighted.density_used
     assert_verified(prob, weighted)
     lane_distance = np.abs(weighted.points[1:-1, 0] - 2400.0)
     assert lane_distance.size and lane_distance.min() < 300.0
     assert shortest.length_m < weighted.length_m
-    cost = PathCost(1.0, 0.2, density)
-    assert cost.path_cost(weighted.points) < cost.path_cost(shortest.points)
+    objective, validator = grounding_aware_objective(1.0, 0.2, density), MotionValidator(area, prob.own_ship)
+    assert path_cost(weighted.track, validator, objective) < path_cost(shortest.track, validator, objective)
 
 
-def test_cost_is_additive_over_edges_and_bounded_by_w2_times_length():
-    area = channel_area(island=False)
-    cost = PathCost(2.0, 0.5, lane_density(area, 1000.0))
-    pts = np.array([[100.0, 100.0], [900.0, 3000.0], [1500.0, 8000.0]])
-    assert cost.path_cost(pts) == pytest.approx(cost.path_cost(pts[:2]) + cost.path_cost(pts[1:]))
-    length = np.linalg.norm(np.diff(pts, axis=0), axis=1).sum()
-    assert 0.5 * length <= cost.path_cost(pts) <= 2.5 * length
+def test_cost_weights_are_checked():
     with pytest.raises(ValueError, match="w1"):
-        PathCost(float("nan"), 1.0)
+        grounding_aware_objective(float("nan"), 1.0, None)
+    with pytest.raises(ValueError, match="both 0"):
+        grounding_aware_objective(0.0, 0.0, None)
 
 
 def test_sharp_initial_course_change_respects_the_turning_radius(area):
@@ -124,15 +133,19 @@ def test_target_on_top_of_own_ship_gives_no_path(area):
     assert result.status == Status.NO_PATH and "comfort zone" in result.message
 
 
+def _search(area, own, goal, objective=None, **search_params):
+    from garrt_planner.search.rrt_star import RRTStar, SearchParameters
+    from garrt_planner.search.samplers import InformedSampler
+
+    objective = objective or grounding_aware_objective(0.0, 1.0, None)
+    return RRTStar(MotionValidator(area, own), objective, InformedSampler(area.triangulation_sampler(), area),
+                   goal, SearchParameters(**{"time_budget_s": None, **search_params}))  # fmt: skip
+
+
 def test_nearest_and_near_queries_match_a_brute_force_scan(area):
     """NearestNode and Near (grid rings, and Near reusing NearestNode's block) against full scans."""
-    from garrt_planner.search.motion_validator import Feasibility
-    from garrt_planner.search.rrt_star import RRTStar, SearchParameters
-
-    own = own_ship(turning_radius=0.0)
-    search = RRTStar(Feasibility(area, own), PathCost(1.0, 1.0, lane_density(area, 1000.0)),
-                     area.triangulation_sampler(), (1000.0, 11500.0),
-                     SearchParameters(time_budget_s=None, max_iterations=2500, seed=3))  # fmt: skip
+    search = _search(area, own_ship(turning_radius=0.0), (1000.0, 11500.0),
+                     grounding_aware_objective(1.0, 1.0, lane_density(area, 1000.0)), max_iterations=2500, seed=3)  # fmt: skip
     search.run()
     assert search.n > 600  # well past the brute-force size, so the grid answers
     in_grid = np.array(sorted(i for cell in search.grid.cells.values() for i in cell))
@@ -148,6 +161,29 @@ def test_nearest_and_near_queries_match_a_brute_force_scan(area):
         np.testing.assert_array_equal(np.sort(search._near(p.copy(), radius)), expected)  # a new walk
 
 
+def test_a_rewire_never_raises_a_nodes_cost_and_stored_costs_match_the_motions():
+    """Every ReWire makes its node cheaper, and after the search each node's cost to come is its
+    parent's plus the objective cost of its stored motion (a stale subtree update would break it)."""
+    wide = channel_area(width=3000.0, island=False)
+    objective = grounding_aware_objective(1.0, 1.0, lane_density(wide, 2400.0))
+    search = _search(wide, own_ship(east=1500.0, turning_radius=300.0), (1500.0, 11500.0), objective,
+                     max_iterations=3000, seed=2)  # fmt: skip
+    rises, reparent = [], search._reparent
+
+    def checked(j, new, motions, k, edge, sub, shift):
+        before = search.node_cost[j]
+        reparent(j, new, motions, k, edge, sub, shift)
+        rises.append(search.node_cost[j] - before)
+
+    search._reparent = checked
+    search.run()
+    assert len(rises) > 100 and max(rises) < 0.0
+    nodes = np.arange(1, search.n)
+    motions = search.motion.sampled(search._curves_into(nodes))
+    expected = search.node_cost[search.parent[nodes]] + objective.motion_costs(motions)
+    np.testing.assert_allclose(search.node_cost[nodes], expected, rtol=1e-9, atol=1e-6)
+
+
 def test_an_area_made_for_a_shallower_draught_is_refused(area):
     import dataclasses
 
@@ -156,31 +192,24 @@ def test_an_area_made_for_a_shallower_draught_is_refused(area):
     assert result.status == Status.NO_CHART and "6 m" in result.message and not result.waypoints
 
 
-def test_rewiring_keeps_every_turn_of_the_tree_path_feasible():
-    """ReWire changes a node's incoming course, and so the turns onto its children's legs: the tree
-    path itself (no shortcuts to hide it) must still fit every wheel-over distance."""
+def test_the_tree_path_itself_is_a_track_the_ship_can_sail():
+    """ReWire gives nodes new motions; the tree path itself (no shortcuts to hide it) must still be a
+    track of the ship's turning radius in safe water, by the independent verifier."""
     import dataclasses
-
-    from garrt_planner.search.motion_validator import legs_fit_turns
 
     wide = channel_area(width=3000.0, island=False)
     prob = problem(wide, own_ship(east=1500.0, turning_radius=500.0), (1500.0, 11500.0),
                    [target(1500.0, 8000.0, 180.0, 10.0, length=200.0)], plan_without_risk=False)  # fmt: skip
-    for seed in range(1, 13):
-        result = plan(prob, dataclasses.replace(params(iterations=4000, seed=seed), shortcut=False))
+    for seed in range(1, 7):
+        result = plan(prob, dataclasses.replace(params(iterations=3000, seed=seed), shortcut=False))
         assert result.status == Status.SUCCESS, result.message
-        assert legs_fit_turns(result.points, prob.own_ship.course, prob.own_ship.turning_radius).all()
+        assert_verified(prob, result)
 
 
 def test_a_caller_deadline_ends_the_search_before_its_own_budget(area):
     import time
 
-    from garrt_planner.search.motion_validator import Feasibility
-    from garrt_planner.search.rrt_star import RRTStar, SearchParameters
-
-    own = own_ship()
-    search = RRTStar(Feasibility(area, own), PathCost(0.0, 1.0), area.triangulation_sampler(), (1000.0, 11500.0),
-                     SearchParameters(time_budget_s=30.0, max_iterations=None))  # fmt: skip
+    search = _search(area, own_ship(), (1000.0, 11500.0), time_budget_s=30.0, max_iterations=None)
     result = search.run(deadline=time.perf_counter() + 0.2)
     assert 0.2 <= result.planning_time_s < 1.0  # far from the 30 s budget, whatever the machine's load
 
@@ -190,13 +219,9 @@ def test_a_new_node_within_three_steps_of_the_goal_takes_a_direct_leg_to_it():
     from planner_fixtures import FRAME
 
     from garrt_enc.navigable_area import NavigableArea
-    from garrt_planner.search.motion_validator import Feasibility
-    from garrt_planner.search.rrt_star import RRTStar, SearchParameters
 
     water = NavigableArea.from_geometry(shapely.box(-2000, -2000, 2000, 3000), FRAME, draught_m=9.0)
-    own = own_ship(east=0.0, north=0.0, course_deg=0.0)
-    search = RRTStar(Feasibility(water, own), PathCost(0.0, 1.0), water.triangulation_sampler(), (0.0, 800.0),
-                     SearchParameters(step_m=300.0))  # fmt: skip
+    search = _search(water, own_ship(east=0.0, north=0.0, course_deg=0.0), (0.0, 800.0), step_m=300.0)
     new = search._extend(np.array([0.0, 300.0]), 0)
     assert new > 0 and search.goal_index > new  # 500 m from the goal: joined to it at once
     assert search.parent[search.goal_index] == new

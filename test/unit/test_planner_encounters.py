@@ -4,7 +4,16 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from planner_fixtures import assert_verified, channel_area, own_ship, params, problem, target
+from planner_fixtures import (
+    assert_verified,
+    channel_area,
+    own_ship,
+    params,
+    polyline_rows,
+    problem,
+    sailed,
+    target,
+)
 
 from garrt_planner.encounter.colregs import Encounter
 from garrt_planner.encounter.kinematics import TargetSet
@@ -18,9 +27,7 @@ def wide():
 
 def _body_at_passing(result, prob, k, axis):
     """The own ship's body-frame coordinates in target k's frame where it crosses the given axis."""
-    from garrt_planner.planning.verify import _sample_path
-
-    pos, times, _ = _sample_path(result.points, prob.own_ship.speed)
+    pos, times = sailed(result, prob.own_ship.speed)
     body = TargetSet([prob.targets[k]]).body_points(pos, times)[0]
     change = np.flatnonzero(np.sign(body[:-1, axis]) != np.sign(body[1:, axis]))
     return body[change]
@@ -97,29 +104,35 @@ def test_stand_on_and_no_risk_keep_the_nominal_route(wide):
     assert np.allclose([(w.east, w.north) for w in result.waypoints], [(2000.0, 300.0), (2000.0, 11500.0)])
 
 
-def test_verifier_flags_domain_entries_and_wrong_passing_sides(wide):
-    from garrt_planner.planning.verify import verify_points
+def _verify(points, own, goal, water, targets):
+    from garrt_planner.planning.verify import verify_waypoints
 
-    own = own_ship(east=2000.0)
+    return verify_waypoints(polyline_rows(points), 0.0, own, goal, water, targets).violations
+
+
+def test_verifier_flags_domain_entries_and_wrong_passing_sides(wide):
     goal = (2000.0, 11500.0)
+    own = own_ship(east=2000.0, turning_radius=0.0)
     straight = np.array([[2000.0, 300.0], goal])
     head_on = target(2000.0, 8000.0, 180.0, 10.0)
-    kinds = {v.kind for v in verify_points(straight, own, goal, wide.geometry, [head_on])}
+    kinds = {v.kind for v in _verify(straight, own, goal, wide.geometry, [head_on])}
     assert "domain" in kinds  # straight through the oncoming ship
     # a wide pass to the west: clear of the zone but starboard to starboard
-    west = np.array([[2000.0, 300.0], [1200.0, 3000.0], [1000.0, 9000.0], goal])
-    violations = verify_points(west, own, goal, wide.geometry, [head_on])
+    west = np.array([[2000.0, 300.0], [2000.0, 800.0], [1200.0, 3000.0], [1000.0, 9000.0], goal])
+    violations = _verify(west, own, goal, wide.geometry, [head_on])
     assert [v.kind for v in violations] == ["colregs"] and "port to port" in violations[0].message
     # crossing from starboard: passing well ahead of the target is forbidden
     crossing = target(3900.0, 3500.0, 270.0, 4.0)
-    ahead = np.array([[2000.0, 300.0], [1900.0, 5000.0], goal])
-    violations = verify_points(ahead, own_ship(east=2000.0, speed_kn=20.0), goal, wide.geometry, [crossing])
+    ahead = np.array([[2000.0, 300.0], [2000.0, 800.0], [1900.0, 5000.0], goal])
+    violations = _verify(
+        ahead, own_ship(east=2000.0, speed_kn=20.0, turning_radius=0.0), goal, wide.geometry, [crossing]
+    )
     assert any(v.kind == "colregs" and "astern" in v.message for v in violations)
 
 
 def test_plans_keep_the_domain_margin_beyond_the_comfort_zone(wide):
     from garrt_planner.planning.planner import DEFAULT_DOMAIN_MARGIN_M
-    from garrt_planner.search.motion_validator import Feasibility
+    from garrt_planner.search.motion_validator import MotionValidator
 
     prob = problem(
         wide,
@@ -130,10 +143,10 @@ def test_plans_keep_the_domain_margin_beyond_the_comfort_zone(wide):
     )
     result = plan(prob, params(iterations=3000))
     assert result.status == Status.SUCCESS
-    margined = Feasibility(
+    margined = MotionValidator(
         prob.area, prob.own_ship, prob.targets, domain_margin_m=DEFAULT_DOMAIN_MARGIN_M - 1e-6
     )
-    assert margined.path(result.points)
+    assert margined.track_valid(result.track)
     # Starting inside the margin band (but outside the comfort zone) still plans, without the margin.
     beside = target(2000.0 + 1.6 * 150.0 + 20.0, 300.0, 0.0, 10.0)  # 20 m outside its 3.2L-wide zone
     near = plan(problem(wide, own_ship(east=2000.0), (2000.0, 11500.0), [beside]), params(iterations=3000))

@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
+import numpy as np
 import pytest
 import yaml
 
@@ -83,11 +84,19 @@ def test_plan_then_verify_on_the_real_chart(tmp_path, capsys):
     out, png = tmp_path / "plan.json", tmp_path / "plan.png"
     assert main(["plan", str(scenario), "--out", str(out), "--plot", str(png), "--seed", "3"]) == 0
     doc = json.loads(out.read_text())
-    assert set(doc) == {"status", "message", "encounters", "waypoints", "cost", "length_m", "iterations",
-                        "planning_time_s", "first_solution_s", "trace"}  # fmt: skip
+    assert set(doc) == {"status", "message", "encounters", "waypoints", "turning_radius_m", "lateral_margin_m",
+                        "cost", "length_m", "iterations", "planning_time_s", "first_solution_s", "trace"}  # fmt: skip
     assert doc["status"] == "SUCCESS" and doc["encounters"][0]["encounter"] == "HEAD_ON"
     assert set(doc["waypoints"][0]) == {"lat", "lon", "north", "east", "acceptance_radius"}
-    assert doc["waypoints"][0]["acceptance_radius"] >= 2 * 180.0
+    assert doc["turning_radius_m"] == 500.0  # the scenario's own ship
+    # each acceptance radius is the wheel-over distance R tan(|course change| / 2) of its corner
+    points = np.array([[w["north"], w["east"]] for w in doc["waypoints"]])
+    legs = np.diff(points, axis=0)
+    courses = np.arctan2(legs[:, 1], legs[:, 0])
+    change = np.abs((np.diff(courses) + np.pi) % (2 * np.pi) - np.pi)
+    radii = np.array([w["acceptance_radius"] for w in doc["waypoints"]])
+    np.testing.assert_allclose(radii[1:-1], 500.0 * np.tan(change / 2), rtol=1e-6, atol=1e-6)
+    assert radii[0] == radii[-1] == 0.0
     assert png.stat().st_size > 10_000 and scenario.read_text() == before
     assert main(["verify", str(scenario), str(out)]) == 0
     assert "SUCCESS" in capsys.readouterr().err
@@ -102,7 +111,7 @@ def test_verify_reports_a_plan_across_land(tmp_path, capsys):
     bad.write_text(json.dumps(doc))
     assert main(["verify", str(scenario), str(bad)]) == 1
     printed = capsys.readouterr().out
-    assert "water (leg 1)" in printed and "turn (leg 0)" in printed
+    assert "water: the hull" in printed and "turn (leg 0)" in printed
 
 
 def test_plan_refuses_to_overwrite_the_scenario_and_reports_bad_positions(tmp_path, capsys):

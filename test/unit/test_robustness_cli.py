@@ -311,7 +311,10 @@ def test_verify_refuses_bad_plan_documents(tmp_path):
     not_json.write_text(json.dumps(null_waypoint))
     result = garrt("verify", scenario, not_json, cwd=tmp_path)
     assert result.returncode == 1 and "Traceback" not in result.stderr, result.stderr
-    assert "violation: plan: a waypoint has a null, NaN or infinite lat or lon" in result.stdout
+    assert (
+        "violation: plan: a waypoint has a null, NaN or infinite lat, lon or acceptance radius"
+        in result.stdout
+    )
 
 
 # ---- outputs equal to inputs -------------------------------------------------------------------

@@ -4,7 +4,7 @@ the own ship to stand on while it is inside an at-risk target's comfort zone."""
 from __future__ import annotations
 
 import numpy as np
-from planner_fixtures import channel_area, own_ship, params, problem, target
+from planner_fixtures import assert_verified, channel_area, own_ship, params, problem, target
 
 from garrt_planner.planning.planner import Status, plan
 
@@ -17,10 +17,11 @@ def test_a_nominal_route_across_land_is_replaced_by_a_searched_route():
     goal = (300.0, 8000.0)  # due north, straight through the island
     across = np.array([[own.east, own.north], goal])
     assert not area.covers_segments(across[:-1], across[1:]).all()
-    result = plan(problem(area, own, goal, plan_without_risk=False), params(iterations=2000))
+    prob = problem(area, own, goal, plan_without_risk=False)
+    result = plan(prob, params(iterations=2000))
     assert result.status == Status.NO_RISK
-    assert "the nominal route leaves the navigable area" in result.message
-    assert area.covers_segments(result.points[:-1], result.points[1:]).all()
+    assert "the nominal route cannot be sailed" in result.message
+    assert_verified(prob, result)
     assert result.points[1:-1, 0].max() > ISLAND_WEST_OF  # around the island, not through it
 
 

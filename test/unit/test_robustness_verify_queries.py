@@ -1,5 +1,6 @@
 """A small run of bench/verify_random_queries.py: random queries on the real Chesapeake chart, each
-plan verified against the unsimplified chart, target domains, COLREGs sides and turns: no violation."""
+plan's swept track verified against the unsimplified chart, target domains, COLREGs sides and turns,
+and sailed by the simulated own ship: no violation, no grounding."""
 
 from __future__ import annotations
 
@@ -25,6 +26,7 @@ def test_random_queries_on_the_real_chart_have_no_violation():
     bench = _bench_module()
     summary = bench.run_queries(bench.build_areas(), QUERIES, seed=7, progress=False, search=QUICK_SEARCH)
     assert summary["violations"] == 0, summary["violation_examples"]
+    assert summary["simulated_groundings"] == 0, summary["simulated_examples"]
     assert sum(summary["statuses"].values()) == QUERIES
     assert summary["verified_plans"] >= QUERIES // 2, summary["statuses"]  # most queries give a path
     assert summary["queries_with_a_target_at_risk"] > 0

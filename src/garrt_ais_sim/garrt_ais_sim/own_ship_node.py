@@ -23,6 +23,7 @@ import math
 import sys
 import time
 
+import numpy as np
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from rclpy.parameter import Parameter
@@ -32,7 +33,7 @@ from rosgraph_msgs.msg import Clock as ClockMsg
 from garrt_ais_sim.ais_records import KNOT_M_S
 from garrt_ais_sim.own_ship_simulation import FOLLOWING_PLAN, OwnShipSimulation
 from garrt_ais_sim.sim_messages import clock_message, own_ship_message, time_message, waypoints_from_message
-from garrt_ais_sim.track_controller import LosController, Waypoint
+from garrt_ais_sim.track_controller import LosController, Waypoint, wheel_over_radii
 from garrt_ais_sim.vessel_model import ManoeuvringParameters, OwnShipModel, ShipState
 from garrt_enc.local_frame import LocalFrame
 from garrt_enc.ros_parameters import ParameterSpec, declare_parameters, parameter_values
@@ -65,9 +66,6 @@ PARAMETERS = [
         [],
         "route followed before any plan [lat0, lon0, lat1, lon1, ...], deg",
         array_type=Parameter.Type.DOUBLE_ARRAY,
-    ),
-    ParameterSpec(
-        "route_acceptance_radius_m", 200.0, "acceptance radius of the route's waypoints, m", minimum=0.0
     ),
     ParameterSpec("origin_lat", math.nan, "map-frame origin latitude, deg; NaN: from navigable_area"),
     ParameterSpec("origin_lon", math.nan, "map-frame origin longitude, deg; NaN: from navigable_area"),
@@ -231,14 +229,16 @@ def _simulation(values: dict, frame: LocalFrame) -> OwnShipSimulation:
     latlon = list(values["nominal_route_latlon"])
     if len(latlon) % 2 or len(latlon) == 2:
         raise ValueError(f"nominal_route_latlon needs pairs lat, lon of at least 2 points, got {latlon}")
-    radius = values["route_acceptance_radius_m"]
-    route = []
+    points = []
     for lat, lon in zip(latlon[0::2], latlon[1::2], strict=True):
         if not (-90.0 <= lat <= 90.0 and -180.0 <= lon <= 180.0):
             raise ValueError(f"nominal_route_latlon: position out of range: lat {lat}, lon {lon}")
         e, n = frame.to_local(lon, lat)
-        route.append(Waypoint(float(n), float(e), radius))
-    return OwnShipSimulation(model, LosController(values["lookahead_m"]), route)
+        points.append((float(n), float(e)))
+    radii = wheel_over_radii(np.array(points).reshape(-1, 2), values["turning_radius_m"])
+    route = [Waypoint(n, e, float(r)) for (n, e), r in zip(points, radii, strict=True)]
+    controller = LosController(values["lookahead_m"], turn_lead_s=values["nomoto_time_constant_s"])
+    return OwnShipSimulation(model, controller, route)
 
 
 def main(args: list[str] | None = None) -> int:

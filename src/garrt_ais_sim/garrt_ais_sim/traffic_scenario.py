@@ -25,7 +25,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from garrt_ais_sim.ais_records import KNOT_M_S, AisRecords
-from garrt_ais_sim.track_controller import LosController
+from garrt_ais_sim.track_controller import LosController, wheel_over_radii
 from garrt_ais_sim.vessel_model import (
     ManoeuvringParameters,
     OwnShipModel,
@@ -199,8 +199,9 @@ class _SimulatedTarget:
                 ManoeuvringParameters(turning_radius_m=radius),
             )
             self._controller = LosController(lookahead_m=ROUTE_LOOKAHEAD_LENGTHS * spec.length)
-            points = [(spec.north, spec.east, 0.0)] + [(n, e, radius) for n, e in spec.route]
-            self._controller.set_waypoints(points, spec.north, spec.east)
+            points = np.array([(spec.north, spec.east), *spec.route])
+            radii = wheel_over_radii(points, radius)
+            self._controller.set_waypoints(np.column_stack([points, radii]), spec.north, spec.east)
         self.next_report = float(rng.uniform(0.0, report_interval_s(spec.speed, turning=False)))
 
     def state(self) -> TargetState:

@@ -94,8 +94,9 @@ class OwnShipModel:
         """r_max = U / R_min [rad/s] at the current speed."""
         return self.state.speed / self.parameters.turning_radius_m
 
-    def step(self, dt: float, commanded_course: float) -> ShipState:
-        """Advance dt seconds steering towards commanded_course [rad]; returns the new state."""
+    def step(self, dt: float, commanded_course: float, yaw_rate_feedforward: float = 0.0) -> ShipState:
+        """Advance dt seconds steering towards commanded_course [rad], with a feed-forward yaw rate
+        [rad/s] added to the autopilot's demand (a track's turn); returns the new state."""
         if not (math.isfinite(dt) and dt >= 0.0):
             raise ValueError(f"dt must be finite and >= 0, got {dt}")
         if not math.isfinite(commanded_course):
@@ -105,14 +106,14 @@ class OwnShipModel:
         substeps = math.ceil(dt / MAX_SUBSTEP_S)
         h = dt / substeps
         for _ in range(substeps):
-            self._substep(h, commanded_course)
+            self._substep(h, commanded_course, yaw_rate_feedforward)
         return self.state
 
-    def _substep(self, h: float, commanded_course: float) -> None:
+    def _substep(self, h: float, commanded_course: float, feedforward: float) -> None:
         s = self.state
         r_max = self.max_yaw_rate
         error = angle_difference(commanded_course, s.course)
-        demand = max(-r_max, min(r_max, error / self.parameters.course_time_constant))
+        demand = max(-r_max, min(r_max, feedforward + error / self.parameters.course_time_constant))
         # Exact solution of T dr/dt + r = demand over h, and the mean yaw rate over h.
         t_const = self.parameters.nomoto_time_constant_s
         if t_const > 0.0:

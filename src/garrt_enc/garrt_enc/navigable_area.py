@@ -5,7 +5,7 @@ All coordinates are metres in the local frame, shapely order (x = east, y = nort
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 import shapely
@@ -27,6 +27,7 @@ class NavigableArea:
     draught_m: float = 0.0
     clearance_m: float = 0.0
     source: str = ""
+    _eroded: dict[float, BaseGeometry] = field(default_factory=dict, init=False, repr=False, compare=False)
 
     @classmethod
     def from_geometry(
@@ -58,6 +59,16 @@ class NavigableArea:
         starts, ends = np.atleast_2d(starts), np.atleast_2d(ends)
         lines = shapely.linestrings(np.stack([starts, ends], axis=1))
         return shapely.covers(self.geometry, lines)
+
+    def eroded(self, distance_m: float) -> BaseGeometry:
+        """The water at least `distance_m` from unsafe water (prepared; made once per distance).
+
+        A line covered by it, grown by `distance_m` on both sides, lies in the navigable area."""
+        if distance_m not in self._eroded:
+            eroded = self.geometry.buffer(-distance_m) if distance_m > 0.0 else self.geometry
+            shapely.prepare(eroded)
+            self._eroded[distance_m] = eroded
+        return self._eroded[distance_m]
 
     def connected(self, a: tuple[float, float], b: tuple[float, float]) -> bool:
         """Whether points a and b (east, north) lie in one connected part of the navigable water:

@@ -16,11 +16,20 @@ from shapely.geometry.base import BaseGeometry
 
 from garrt_enc.triangulation import triangle_areas
 
+# What one accepted sample costs (bench/bench_sampling.py measures both samplers):
+TRIANGULATION_SAMPLE_S = 0.07e-6  # area-weighted triangle + barycentric draw
+POINT_IN_WATER_TEST_S = 0.5e-6  # vectorised shapely.contains_xy per point
+
 
 class Sampler(Protocol):
     """Draws points uniformly from a planar region; (n, 2) arrays of [east, north]."""
 
     def sample(self, n: int, rng: np.random.Generator) -> np.ndarray: ...
+
+    @property
+    def seconds_per_sample(self) -> float:
+        """What one sample costs, so a caller can choose between samplers."""
+        ...
 
 
 def _alias_table(weights: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -59,6 +68,10 @@ class TriangulationSampler:
         self._table = np.ascontiguousarray(np.hstack([a, b - a, c - b]).T)
         self._prob, self._alias = _alias_table(areas)
 
+    @property
+    def seconds_per_sample(self) -> float:
+        return TRIANGULATION_SAMPLE_S
+
     def sample(self, n: int, rng: np.random.Generator) -> np.ndarray:
         r = rng.random((3, n))  # rows: alias draw, r1, r2
         scaled = r[0] * len(self._prob)
@@ -87,6 +100,10 @@ class RejectionSampler:
         self._lo = np.array(geometry.bounds[:2])
         self._hi = np.array(geometry.bounds[2:])
         self.acceptance = geometry.area / float(np.prod(self._hi - self._lo))
+
+    @property
+    def seconds_per_sample(self) -> float:
+        return POINT_IN_WATER_TEST_S / self.acceptance
 
     def sample(self, n: int, rng: np.random.Generator) -> np.ndarray:
         out, have = np.empty((n, 2)), 0

@@ -16,6 +16,7 @@ from typing import Any
 
 import numpy as np
 
+from garrt_ais_sim.own_ship_simulation import LOOKAHEAD_LENGTHS
 from garrt_enc.errors import InputError
 from garrt_enc.local_frame import LocalFrame
 from garrt_planner.planning.scenario import DENSITY_PAD_BANDWIDTHS, Scenario, density_origin
@@ -27,8 +28,6 @@ MIN_ARRIVAL_RADIUS_M = 150.0
 # Without --duration: the nominal route's sailing time times this margin, plus a fixed allowance.
 DURATION_MARGIN = 1.6
 DURATION_ALLOWANCE_S = 300.0
-NOMOTO_TIME_CONSTANT_S = 20.0  # a typical first-order Nomoto T of a large merchant ship (Fossen 2011)
-LOOKAHEAD_LENGTHS = 3.0  # LOS lookahead of a few ship lengths
 
 
 @dataclass(frozen=True)
@@ -147,9 +146,7 @@ def planner_parameters(scenario: Scenario) -> dict[str, Any]:
     }
 
 
-def own_ship_parameters(
-    scenario: Scenario, route: list[tuple[float, float]], arrival_m: float
-) -> dict[str, Any]:
+def own_ship_parameters(scenario: Scenario, route: list[tuple[float, float]]) -> dict[str, Any]:
     """own_ship_node's parameters: the ship model, its controller and the route it sails back to."""
     own = scenario.own_ship
     return {
@@ -160,10 +157,10 @@ def own_ship_parameters(
         "length_m": own.length_m,
         "draught_m": own.draught_m,
         "turning_radius_m": own.turning_radius_m,
-        "nomoto_time_constant_s": NOMOTO_TIME_CONSTANT_S,
+        "beam_m": float(own.beam_m) if own.beam_m is not None else math.nan,
+        "nomoto_time_constant_s": own.yaw_time_constant_s,
         "lookahead_m": LOOKAHEAD_LENGTHS * own.length_m,
         "nominal_route_latlon": [float(v) for point in route for v in point],
-        "route_acceptance_radius_m": arrival_m,
     }
 
 
@@ -213,7 +210,7 @@ def make_setup(
         "seed": 1,
     }
     clock = {"publish_clock": True, "clock_rate": rate, "clock_start_s": start_s}
-    own_ship = {**origin, **own_ship_parameters(scenario, route, arrival), **clock}
+    own_ship = {**origin, **own_ship_parameters(scenario, route), **clock}
     simulators = [
         NodeLaunch("garrt_ais_sim", "traffic_node", traffic),
         NodeLaunch("garrt_ais_sim", "own_ship_node", own_ship),

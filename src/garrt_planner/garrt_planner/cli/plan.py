@@ -66,6 +66,8 @@ def plan_json(result: PlanResult) -> dict:
             }
             for w in result.waypoints
         ],
+        "turning_radius_m": number(result.turning_radius_m),
+        "lateral_margin_m": number(result.lateral_margin_m),
         "cost": number(result.cost),
         "length_m": number(result.length_m),
         "iterations": result.iterations,

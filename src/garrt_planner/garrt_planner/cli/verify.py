@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import sys
 from pathlib import Path
 
@@ -15,6 +16,8 @@ from garrt_planner.planning.verify import verify_plan
 def register(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("scenario", type=Path, help="scenario YAML the plan was made for")
     parser.add_argument("plan", type=Path, help="PLAN.json written by `garrt plan --out`")
+    parser.add_argument("--simulate", action="store_true",
+                        help="also sail the waypoints with the simulated own ship and check its track")  # fmt: skip
 
 
 def run(args: argparse.Namespace) -> int:
@@ -28,9 +31,22 @@ def run(args: argparse.Namespace) -> int:
     if not isinstance(plan, dict) or not isinstance(plan.get("waypoints", []), list):
         raise InputError(f"{args.plan}: not a PLAN.json document (needs 'status' and 'waypoints')")
     print(f"garrt verify: rebuilding the unsimplified navigable area of {scenario.name} ...", file=sys.stderr)
-    violations = verify_plan(scenario, plan)
-    for v in violations:
+    check = verify_plan(scenario, plan, simulate=args.simulate)
+    violations = check.violations + (check.simulated.violations if check.simulated else [])
+    for v in check.violations:
         print(f"violation: {v}")
+    for v in check.simulated.violations if check.simulated else []:
+        print(f"violation (simulated): {v}")
     legs = max(len(plan.get("waypoints") or []) - 1, 0)
-    print(f"garrt verify: {len(violations)} violation(s) in {legs} leg(s)", file=sys.stderr)
+    print(f"garrt verify: {len(violations)} violation(s) in {legs} leg(s){_figures(check)}", file=sys.stderr)
     return 1 if violations else 0
+
+
+def _figures(check) -> str:
+    out = ""
+    if math.isfinite(check.min_clearance_m):
+        out += f"; the planned hull keeps {check.min_clearance_m:.1f} m from unsafe water at the least"
+    if check.simulated is not None:
+        out += (f"; the simulated hull {check.simulated.min_clearance_m:.1f} m, its track at most "
+                f"{check.simulated.max_deviation_m:.1f} m from the planned one")  # fmt: skip
+    return out

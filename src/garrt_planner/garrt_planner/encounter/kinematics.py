@@ -38,12 +38,39 @@ class Vessel:
         return self.position + t * self.velocity
 
 
+# Of merchant ships L/B is about 6 to 7 (Watson 1998, Practical Ship Design, ch. 3): the beam
+# assumed from the length when a vessel's beam is not known.
+LENGTH_BEAM_RATIO = 6.5
+
+
+def default_beam(length_m: float) -> float:
+    """The beam [m] assumed for a vessel of this length when its beam is unknown."""
+    return length_m / LENGTH_BEAM_RATIO
+
+
+# A ship's yaw rate builds up over its Nomoto time constant T after the rudder is put over: tens of
+# seconds for a large merchant ship (Fossen 2011, Handbook of Marine Craft Hydrodynamics, ch. 7).
+DEFAULT_YAW_TIME_CONSTANT_S = 20.0
+
+
 @dataclass(frozen=True)
 class OwnShip(Vessel):
-    """The own ship: a vessel with a draught and a minimum turning radius."""
+    """The own ship: a vessel with a draught, a minimum turning radius, a beam and a yaw response."""
 
     draught: float = 0.0  # [m]
     turning_radius: float = 0.0  # [m]
+    beam_m: float | None = None  # [m]; None: default_beam(length)
+    yaw_time_constant_s: float = DEFAULT_YAW_TIME_CONSTANT_S  # [s] Nomoto T
+
+    @property
+    def beam(self) -> float:
+        return default_beam(self.length) if self.beam_m is None else self.beam_m
+
+    @property
+    def reaction_distance(self) -> float:
+        """How far the ship sails on before a turn ordered now takes effect: U T (its yaw rate lags a
+        rudder order by T), where a planned track may begin to turn."""
+        return self.speed * self.yaw_time_constant_s if self.turning_radius > 0.0 else 0.0
 
 
 def cpa_tcpa(own: Vessel, target: Vessel) -> tuple[float, float]:

@@ -2,6 +2,11 @@
 
 `plan(problem, params) -> PlanResult` is the whole offline and online use: `garrt plan` and the
 planner node both call it. The statuses are the garrt_msgs/WaypointSequence constants.
+
+Everything that is published is a track the own ship can sail: from its position on its current
+course, turns of its turning radius, every point of the swept track (half the beam plus the
+cross-track allowance to each side) in the navigable area, clear of the targets' comfort zones at the
+times the ship passes. A nominal route that cannot be sailed so is never handed out.
 """
 
 from __future__ import annotations
@@ -14,6 +19,7 @@ from enum import IntEnum
 import numpy as np
 
 from garrt_enc.navigable_area import NavigableArea
+from garrt_enc.sampling import Sampler
 from garrt_planner.encounter.colregs import (
     GIVE_WAY,
     Assessment,
@@ -24,10 +30,14 @@ from garrt_planner.encounter.colregs import (
 )
 from garrt_planner.encounter.kinematics import OwnShip, Vessel
 from garrt_planner.encounter.target_domain import points_in_domains
-from garrt_planner.planning.waypoints import Waypoint, make_waypoints, shorten
-from garrt_planner.search.motion_validator import Feasibility
-from garrt_planner.search.objective import DensityField, PathCost
-from garrt_planner.search.rrt_star import RRTStar, SearchParameters, SearchResult
+from garrt_planner.planning.track import fillet_track
+from garrt_planner.planning.waypoints import Waypoint, make_waypoints
+from garrt_planner.search.motion_validator import MotionValidator
+from garrt_planner.search.objective import DensityField, Objective, grounding_aware_objective
+from garrt_planner.search.rrt_star import Root, RRTStar, SearchParameters, SearchResult, TreePath
+from garrt_planner.search.samplers import InformedSampler
+from garrt_planner.search.shortcut import path_cost, shorten
+from garrt_planner.search.steering import Curves, turn_then_straight
 
 
 class Status(IntEnum):
@@ -44,7 +54,11 @@ class Status(IntEnum):
     STAND_ON = 8
 
 
-SAMPLERS = ("triangulation", "rejection")
+SAMPLERS = {
+    "triangulation": NavigableArea.triangulation_sampler,  # the paper's sampler
+    "rejection": NavigableArea.rejection_sampler,  # the paper's baseline
+}
+# A track controller does not sail its track exactly: plans keep this much more than the comfort zone.
 DEFAULT_DOMAIN_MARGIN_M = 50.0
 SHORTENING_SHARE = 0.05  # the last part of the time budget, kept for shortening the path
 
@@ -55,17 +69,26 @@ class PlannerParameters:
     w2: float = 1.0
     search: SearchParameters = SearchParameters()
     colregs: ColregsParameters = ColregsParameters()
-    sampler: str = "triangulation"  # or "rejection", the paper's baseline
+    sampler: str = "triangulation"  # a key of SAMPLERS
     shortcut: bool = True  # line-of-sight shortening of the tree path
-    # A track controller rounds each turn inside its corner and lags on a new leg (tens of metres
-    # for turning radii of a few hundred metres): plans keep this much more than the comfort zone.
     domain_margin_m: float = DEFAULT_DOMAIN_MARGIN_M
+    # how far the track controller may stray from the planned track, kept clear besides half the beam;
+    # None: from the own ship's speed, yaw time constant and turning radius (motion_validator.py)
+    cross_track_allowance_m: float | None = None
+
+    def __post_init__(self) -> None:
+        if self.sampler not in SAMPLERS:
+            raise ValueError(f"unknown sampler {self.sampler!r}, expected one of {sorted(SAMPLERS)}")
+        for name in ("domain_margin_m", "cross_track_allowance_m"):
+            value = getattr(self, name)
+            if value is not None and not (math.isfinite(value) and value >= 0.0):
+                raise ValueError(f"{name} must be finite and >= 0, got {value}")
 
 
 @dataclass
 class PlanningProblem:
     area: NavigableArea
-    own_ship: OwnShip  # position at t = 0, course, speed, length, draught, turning radius
+    own_ship: OwnShip  # position at t = 0, course, speed, length, draught, turning radius, beam
     goal: tuple[float, float]  # (east, north) m
     targets: list[Vessel] = field(default_factory=list)
     density: DensityField | None = None
@@ -82,8 +105,10 @@ class PlanResult:
     encounter: Encounter = Encounter.NONE  # the most urgent give-way encounter
     target_mmsi: int = 0
     waypoints: list[Waypoint] = field(default_factory=list)
-    points: np.ndarray | None = None  # (k, 2) [east, north] of the waypoints
-    tree_path: np.ndarray | None = None  # the search's path before shortening
+    track: Curves | None = None  # the curves the own ship sails, from its state at t = 0
+    turning_radius_m: float = math.nan  # of the track's turns
+    lateral_margin_m: float = math.nan  # kept from unsafe water on each side of the track
+    tree_path: np.ndarray | None = None  # (k, 2) states of the search's path before shortening
     cost: float = math.nan
     length_m: float = math.nan
     iterations: int = 0
@@ -93,6 +118,18 @@ class PlanResult:
     density_used: bool = False
     search: SearchResult | None = None
 
+    @property
+    def points(self) -> np.ndarray | None:
+        """(k, 2) [east, north] of the waypoints."""
+        return (
+            np.array([[w.east, w.north] for w in self.waypoints]).reshape(-1, 2) if self.waypoints else None
+        )
+
+    @property
+    def waypoint_rows(self) -> np.ndarray:
+        """(k, 3) [north, east, acceptance radius] of the waypoints, as a track controller reads them."""
+        return np.array([[w.north, w.east, w.acceptance_radius] for w in self.waypoints]).reshape(-1, 3)
+
 
 def _finite(*values: float) -> bool:
     return all(math.isfinite(v) for v in values)
@@ -101,10 +138,13 @@ def _finite(*values: float) -> bool:
 def validate(problem: PlanningProblem) -> str | None:
     """Why the problem cannot be planned as given (NaN, negative speed, ...), or None."""
     own = problem.own_ship
-    if not _finite(own.east, own.north, own.course, own.speed, own.length, own.turning_radius):
+    if not _finite(own.east, own.north, own.course, own.speed, own.length, own.turning_radius, own.beam):
         return "own ship state has a NaN or infinite field"
-    if own.speed <= 0.0 or own.length <= 0.0 or own.turning_radius < 0.0:
-        return f"own ship needs speed > 0, length > 0, turning radius >= 0 (got {own.speed}, {own.length}, {own.turning_radius})"
+    if own.speed <= 0.0 or own.length <= 0.0 or own.turning_radius < 0.0 or own.beam <= 0.0:
+        return (
+            "own ship needs speed > 0, length > 0, beam > 0, turning radius >= 0 "
+            f"(got {own.speed}, {own.length}, {own.beam}, {own.turning_radius})"
+        )
     if not _finite(*problem.goal):
         return "goal has a NaN or infinite coordinate"
     for t in problem.targets:
@@ -114,7 +154,7 @@ def validate(problem: PlanningProblem) -> str | None:
 
 
 def _route_points(problem: PlanningProblem) -> np.ndarray:
-    """Own position, then the nominal route from its vertex nearest the own ship, then the goal."""
+    """The nominal route ahead of the own ship: from its vertex after the one nearest the own ship to the goal."""
     start = np.array([problem.own_ship.east, problem.own_ship.north])
     goal = np.asarray(problem.goal, float)
     route = np.asarray(problem.nominal_route or [], float).reshape(-1, 2)
@@ -122,27 +162,29 @@ def _route_points(problem: PlanningProblem) -> np.ndarray:
         route = route[int(np.linalg.norm(route - start, axis=1).argmin()) + 1 :]
     points = np.vstack([start, route, goal])
     keep = np.concatenate([[True], np.linalg.norm(np.diff(points, axis=0), axis=1) > 1e-6])
-    return points[keep]
+    return points[keep][1:]
 
 
-def _result_with_points(
-    result: PlanResult, problem: PlanningProblem, points: np.ndarray, cost: PathCost
-) -> None:
-    own = problem.own_ship
-    result.points = points
-    result.waypoints = make_waypoints(points, problem.area.frame, own.course, own.turning_radius, own.length)
-    result.length_m = float(np.linalg.norm(np.diff(points, axis=0), axis=1).sum())
-    result.cost = cost.path_cost(points)
+def _with_track(result: PlanResult, problem: PlanningProblem, track: Curves, validator: MotionValidator,
+                objective: Objective) -> None:  # fmt: skip
+    result.track = track
+    result.waypoints = make_waypoints(track, problem.area.frame)
+    result.length_m = float(track.length.sum())
+    result.cost = path_cost(track, validator, objective)
 
 
-def plan(problem: PlanningProblem, params: PlannerParameters = PlannerParameters()) -> PlanResult:
-    """Plan an evasive path (or say why there is none); planning_time_s is the wall time of it all."""
+def plan(
+    problem: PlanningProblem, params: PlannerParameters = PlannerParameters(), sampler: Sampler | None = None
+) -> PlanResult:
+    """Plan an evasive path (or say why there is none); planning_time_s is the wall time of it all.
+
+    `sampler`: the search's uniform sampler of the water (default: `params.sampler` of the area)."""
     start = time.perf_counter()
     budget = params.search.time_budget_s
     # Set-up and search end before the last SHORTENING_SHARE of the budget, shortening at the budget:
     # only the final checks run past it.
     deadlines = (start + budget * (1.0 - SHORTENING_SHARE), start + budget) if budget else (None, None)
-    result = _plan(problem, params, *deadlines)
+    result = _plan(problem, params, sampler, *deadlines)
     if not result.density_used and result.status != Status.INVALID_INPUT:
         reason = "no density" if problem.density is None else "w1 = 0"
         result.message += f" ({reason}: w1 has no effect, cost = w2 * length)"
@@ -150,50 +192,88 @@ def plan(problem: PlanningProblem, params: PlannerParameters = PlannerParameters
     return result
 
 
-def _plan(
-    problem: PlanningProblem,
-    params: PlannerParameters,
-    search_deadline: float | None,
-    shortening_deadline: float | None,
-) -> PlanResult:
-    if params.sampler not in SAMPLERS:
-        raise ValueError(f"unknown sampler {params.sampler!r}, expected one of {SAMPLERS}")
-    problem_error = validate(problem)
-    if problem_error:
-        return PlanResult(Status.INVALID_INPUT, problem_error)
-    cost = PathCost(params.w1, params.w2, problem.density)
+def reaction_straight(own: OwnShip) -> Curves:
+    """The first part of every track: on the current course for the reaction distance (a turn ordered
+    now takes effect only there)."""
+    ahead = own.position + own.reaction_distance * np.array([np.sin(own.course), np.cos(own.course)])
+    return turn_then_straight(own.position, np.array([own.course]), ahead, own.turning_radius)
+
+
+def _root(reaction: Curves) -> Root:
+    return Root(reaction.end()[0], float(reaction.end_course[0]), float(reaction.length[0]))
+
+
+def _refusal(problem: PlanningProblem, validator: MotionValidator) -> tuple[Status, str] | None:
+    """Why no track can be planned on this chart from this start to this goal, or None."""
     own, area = problem.own_ship, problem.area
-    assessments = assess(own, problem.targets, params.colregs, problem.held_encounters)
-    result = PlanResult(Status.SUCCESS, "", assessments, density_used=cost.uses_density)
     if area.draught_m < own.draught:
-        result.status = Status.NO_CHART
-        result.message = (
+        return Status.NO_CHART, (
             f"the navigable area was made for a draught of {area.draught_m:g} m, the own ship's is "
             f"{own.draught:g} m: no chart for this ship"
         )
-        return result
+    margin = f"{validator.lateral_margin_m:.0f} m (half the beam + the cross-track allowance)"
     if not area.contains(own.east, own.north):
-        result.status, result.message = (
+        return Status.START_NOT_NAVIGABLE, "own ship position is outside the navigable area"
+    if not validator.point_clear(own.east, own.north):
+        return (
             Status.START_NOT_NAVIGABLE,
-            "own ship position is outside the navigable area",
+            f"own ship is closer to unsafe water than the track margin of {margin}",
         )
-        return result
-    if not area.contains(*problem.goal):
-        result.status, result.message = Status.GOAL_NOT_NAVIGABLE, "goal is outside the navigable area"
-        return result
+    if not validator.track_in_water(reaction_straight(own)):
+        return Status.START_NOT_NAVIGABLE, (
+            f"own ship would come closer to unsafe water than {margin} within its reaction distance "
+            f"({own.reaction_distance:.0f} m: a turn ordered now takes that long to take effect)"
+        )
+    if not validator.point_clear(*problem.goal):
+        return (
+            Status.GOAL_NOT_NAVIGABLE,
+            f"goal is outside the navigable area or closer to unsafe water than {margin}",
+        )
     if not area.connected((own.east, own.north), problem.goal):
-        result.status = Status.NO_PATH
-        result.message = "the goal lies in water not connected to the own ship's position (for this draught)"
-        return result
+        return (
+            Status.NO_PATH,
+            "the goal lies in water not connected to the own ship's position (for this draught)",
+        )
+    return None
 
+
+def _validator(problem: PlanningProblem, params: PlannerParameters, assessments: list[Assessment]) -> tuple[MotionValidator, np.ndarray]:  # fmt: skip
+    """The problem's validator with the domain margin (none when the own ship is already within it),
+    and the indices of the targets whose comfort zone the own ship is in now."""
+    own, targets, rules = problem.own_ship, list(problem.targets), side_rules(assessments)
+    allowance = params.cross_track_allowance_m
+    plain = MotionValidator(problem.area, own, targets, rules, allowance)
+    start_body = plain.target_set.body_points(np.array([[own.east, own.north]]), np.zeros(1))
+    inside = np.flatnonzero(points_in_domains(start_body, plain.semi_axes)[:, 0])
+    margined = MotionValidator(problem.area, own, targets, rules, allowance, params.domain_margin_m)
+    within_margin = points_in_domains(start_body, margined.semi_axes).any()
+    return (plain if within_margin else margined), inside
+
+
+def _plan(
+    problem: PlanningProblem,
+    params: PlannerParameters,
+    sampler: Sampler | None,
+    search_deadline: float | None,
+    shortening_deadline: float | None,
+) -> PlanResult:
+    problem_error = validate(problem)
+    if problem_error:
+        return PlanResult(Status.INVALID_INPUT, problem_error)
+    objective = grounding_aware_objective(params.w1, params.w2, problem.density)
+    assessments = assess(problem.own_ship, problem.targets, params.colregs, problem.held_encounters)
+    result = PlanResult(Status.SUCCESS, "", assessments, density_used=objective.uses_density)
+    validator, inside = _validator(problem, params, assessments)
+    result.turning_radius_m, result.lateral_margin_m = (
+        problem.own_ship.turning_radius,
+        validator.lateral_margin_m,
+    )
+    refusal = _refusal(problem, validator)
+    if refusal:
+        result.status, result.message = refusal
+        return result
     give_way = sorted((a for a in assessments if a.encounter in GIVE_WAY), key=lambda a: a.tcpa_s)
     at_risk = [a for a in assessments if a.at_risk]
-    feasibility = Feasibility(area, own, list(problem.targets), side_rules(assessments))
-    start_body = feasibility.target_set.body_points(np.array([[own.east, own.north]]), np.zeros(1))
-    inside = np.flatnonzero(points_in_domains(start_body, feasibility.semi_axes)[:, 0])
-    margined = Feasibility(area, own, list(problem.targets), feasibility.side_rules, params.domain_margin_m)
-    if not points_in_domains(start_body, margined.semi_axes).any():
-        feasibility = margined  # else the own ship is already within the margin: plan without it
     # No search can start inside a domain, and standing on inside an at-risk target's is no answer.
     blocking = [i for i in inside if give_way or problem.plan_without_risk or assessments[i].at_risk]
     if blocking:
@@ -205,26 +285,22 @@ def _plan(
         )
         result.message = f"own ship is already inside the comfort zone of target {first.target.mmsi}"
         return result
-    if not give_way:
-        if at_risk:
-            status, why = Status.STAND_ON, "own ship is the stand-on vessel: keep course and speed"
-            result.encounter, result.target_mmsi = at_risk[0].encounter, at_risk[0].target.mmsi
-        else:
-            status, why = Status.NO_RISK, "no target poses a risk"
-        route = _route_points(problem)
-        route_in_water = bool(area.covers_segments(route[:-1], route[1:]).all())
-        if route_in_water and (not problem.plan_without_risk or status == Status.STAND_ON):
-            result.status, result.message = status, why + ": the waypoints are the nominal route"
-            _result_with_points(result, problem, route, cost)
-            return result
-        if not route_in_water:  # never hand out a route across land or shallow water: search one
-            why += "; the nominal route leaves the navigable area"
-        result.status = status
-    else:
+    why = ""
+    if give_way:
         result.encounter, result.target_mmsi = give_way[0].encounter, give_way[0].target.mmsi
-
-    sampler = area.triangulation_sampler() if params.sampler == "triangulation" else area.rejection_sampler()
-    search = RRTStar(feasibility, cost, sampler, problem.goal, params.search).run(search_deadline)
+    else:
+        why = _no_give_way(result, problem, validator, objective, at_risk)
+        if result.track is not None:
+            return result
+    reaction = reaction_straight(problem.own_ship)
+    if not validator.track_valid(reaction):
+        result.status = Status.NO_PATH
+        result.message = (f"a turn ordered now takes effect only {problem.own_ship.reaction_distance:.0f} m ahead: "
+                          "too late to keep clear of the targets' comfort zones and passing sides")  # fmt: skip
+        return result
+    search_sampler = InformedSampler(sampler or SAMPLERS[params.sampler](problem.area), problem.area)
+    search = RRTStar(validator, objective, search_sampler, problem.goal, params.search, _root(reaction))
+    search = search.run(search_deadline)
     result.search, result.iterations = search, search.iterations
     result.first_solution_s, result.trace = search.first_solution_s, search.trace
     if search.path is None:
@@ -233,15 +309,56 @@ def _plan(
             f"no feasible path found in {search.iterations} iterations ({search.planning_time_s:.2f} s)"
         )
         return result
-    result.tree_path = search.path
-    points = shorten(search.path, feasibility, cost, shortening_deadline) if params.shortcut else search.path
-    if not feasibility.path(points):
-        raise RuntimeError("internal error: the planned path breaks a constraint it was planned under")
-    _result_with_points(result, problem, points, cost)
+    track = _shortened(search.path, reaction, validator, objective, params, shortening_deadline)
+    _with_track(result, problem, track, validator, objective)
+    result.tree_path = search.path.positions
     rules = ", ".join(f"{a.target.mmsi} {a.encounter.name}" for a in give_way) or "none"
+    track = (
+        f"{result.length_m:.0f} m, {len(result.waypoints)} waypoints, turns of {result.turning_radius_m:g} m"
+    )
     result.message = (
-        f"path of {result.length_m:.0f} m, {len(points)} waypoints; give way to: {rules}"
+        f"path of {track}; give way to: {rules}"
         if result.status == Status.SUCCESS
-        else f"{why}: planned route of {result.length_m:.0f} m"
+        else f"{why}: planned route of {track}"
     )
     return result
+
+
+def _shortened(path: TreePath, reaction: Curves, validator: MotionValidator, objective: Objective,
+               params: PlannerParameters, deadline: float | None) -> Curves:  # fmt: skip
+    """The whole track: the reaction straight, then the tree path, shortened."""
+    shortened = shorten(path, validator, objective, deadline) if params.shortcut else path
+    track = Curves.joined([reaction, shortened.curves])
+    if not validator.track_valid(track):
+        raise RuntimeError("internal error: the planned track breaks a constraint it was planned under")
+    return track
+
+
+def _no_give_way(
+    result: PlanResult,
+    problem: PlanningProblem,
+    validator: MotionValidator,
+    objective: Objective,
+    at_risk: list[Assessment],
+) -> str:
+    """NO_RISK or STAND_ON: the nominal route as the track when the ship can sail it (result.track set);
+    otherwise the reason, for the message of the route to be searched."""
+    if at_risk:
+        status, why = Status.STAND_ON, "own ship is the stand-on vessel: keep course and speed"
+        result.encounter, result.target_mmsi = at_risk[0].encounter, at_risk[0].target.mmsi
+    else:
+        status, why = Status.NO_RISK, "no target poses a risk"
+    result.status = status
+    own, reaction = problem.own_ship, reaction_straight(problem.own_ship)
+    root = _root(reaction)
+    route = fillet_track(root.position, root.course, _route_points(problem), own.turning_radius)
+    track = None if route is None else Curves.joined([reaction, route])
+    # a stand-on vessel keeps its course and speed (rule 17): only the water decides
+    sailable = track is not None and validator.track_in_water(track)
+    if sailable and (not problem.plan_without_risk or status == Status.STAND_ON):
+        result.message = why + ": the waypoints are the nominal route"
+        _with_track(result, problem, track, validator, objective)
+        return why
+    if not sailable:  # never hand out a route the ship cannot sail in safe water: search one
+        why += "; the nominal route cannot be sailed in the navigable area at the turning radius and margin"
+    return why

@@ -11,8 +11,9 @@ import numpy as np
 
 from garrt_enc.navigable_area import NavigableArea
 from garrt_planner.encounter.colregs import Assessment, side_rules
-from garrt_planner.encounter.kinematics import OwnShip, Vessel, arrival_times, wrap_angle
-from garrt_planner.search.motion_validator import Feasibility
+from garrt_planner.encounter.kinematics import OwnShip, Vessel, wrap_angle
+from garrt_planner.planning.track import fillet_track
+from garrt_planner.search.motion_validator import MotionValidator
 
 
 @dataclass(frozen=True)
@@ -68,17 +69,16 @@ def remaining_path_clear(
     targets: list[Vessel],
     assessments: list[Assessment],
     plan_points: np.ndarray,
+    cross_track_allowance_m: float | None = None,
 ) -> bool:
-    """Whether the rest of a plan (its waypoints from the one after the nearest to the own ship), sailed
-    from the own ship's position now, is still in water, clear of every target domain and on the right
-    side of the give-way targets (turns not rechecked: the ship may be mid-turn)."""
+    """Whether the rest of a plan, sailed from the own ship's state now (its waypoints from the one after
+    the nearest to the own ship, turning from its current course), is still a track in safe water at
+    the margin, clear of every target domain and on the right side of the give-way targets."""
     plan_points = np.asarray(plan_points, float).reshape(-1, 2)
-    nearest = (
-        int(np.linalg.norm(plan_points - [own.east, own.north], axis=1).argmin()) if len(plan_points) else -1
-    )
-    points = np.vstack([[own.east, own.north], plan_points[nearest + 1 :]])
-    if len(points) < 2:
+    nearest = int(np.linalg.norm(plan_points - own.position, axis=1).argmin()) if len(plan_points) else -1
+    ahead = plan_points[nearest + 1 :]
+    if not len(ahead):
         return True
-    feasibility = Feasibility(area, own, targets, side_rules(assessments))
-    times = arrival_times(points, own.speed)
-    return bool(feasibility.edges(points[:-1], points[1:], times[:-1], times[1:]).all())
+    track = fillet_track(own.position, own.course, ahead, own.turning_radius)
+    validator = MotionValidator(area, own, targets, side_rules(assessments), cross_track_allowance_m)
+    return track is not None and validator.track_valid(track)

@@ -20,7 +20,7 @@ from garrt_ais_sim.ais_records import KNOT_M_S
 from garrt_enc.errors import InputError
 from garrt_enc.local_frame import LocalFrame
 from garrt_enc.navigable_area import NavigableArea
-from garrt_planner.encounter.kinematics import OwnShip, Vessel
+from garrt_planner.encounter.kinematics import DEFAULT_YAW_TIME_CONSTANT_S, OwnShip, Vessel
 from garrt_planner.planning.planner import PlannerParameters, PlanningProblem
 from garrt_planner.search.rrt_star import SearchParameters
 
@@ -38,6 +38,8 @@ _OWN_SHIP = {
     "length_m": ("number", True),
     "draught_m": ("number", True),
     "turning_radius_m": ("number", True),
+    "beam_m": ("number", False),  # default: length / LENGTH_BEAM_RATIO (encounter/kinematics.py)
+    "yaw_time_constant_s": ("number", False),  # Nomoto T; default DEFAULT_YAW_TIME_CONSTANT_S
 }
 _TARGET = {
     "mmsi": ("int", True),
@@ -73,17 +75,20 @@ _SCHEMA: dict[str, dict[str, tuple[str, bool]]] = {
         "max_iterations": ("int", False),
         "step_m": ("number", False),
         "seed": ("int", False),
+        "cross_track_allowance_m": ("number", False),
     },
 }
 _TOP = {"name", "chart", "density", "own_ship", "goal", "nominal_route", "targets", "planner"}
 _REQUIRED_TOP = ("chart", "own_ship", "goal")
-PLANNER_DEFAULTS = {
-    "w1": 1.0,
-    "w2": 1.0,
-    "time_budget_s": 1.0,
-    "max_iterations": 20000,
-    "step_m": 300.0,
-    "seed": 1,
+_SEARCH, _PLANNER = SearchParameters(), PlannerParameters()
+PLANNER_DEFAULTS = {  # from the core's dataclasses
+    "w1": _PLANNER.w1,
+    "w2": _PLANNER.w2,
+    "time_budget_s": _SEARCH.time_budget_s,
+    "max_iterations": _SEARCH.max_iterations,
+    "step_m": _SEARCH.step_m,
+    "seed": _SEARCH.seed,
+    "cross_track_allowance_m": None,  # from the own ship (PlannerParameters)
 }
 CHART_DEFAULTS = {"clearance_m": 0.5, "simplify_m": 0.0}
 DENSITY_PAD_BANDWIDTHS = 3.0  # the density grid reaches this far beyond the navigable area
@@ -102,6 +107,8 @@ class GeoVessel:
     mmsi: int = 0
     draught_m: float = 0.0
     turning_radius_m: float = 0.0
+    beam_m: float | None = None  # None: from the length
+    yaw_time_constant_s: float = DEFAULT_YAW_TIME_CONSTANT_S
     route: tuple[tuple[float, float], ...] = ()  # (lat, lon) waypoints of a target, deg
 
     def in_frame(self, frame: LocalFrame) -> tuple[float, float, float, float]:
@@ -193,6 +200,12 @@ def _vessel(values: dict, where: str, file: Path, own: bool) -> GeoVessel:
     for key in ("draught_m", "turning_radius_m"):
         if values.get(key, 0.0) < 0.0:
             raise InputError(f"{file}: '{where}.{key}' must be >= 0, got {values[key]}")
+    if values.get("yaw_time_constant_s", 0.0) < 0.0:
+        raise InputError(
+            f"{file}: '{where}.yaw_time_constant_s' must be >= 0, got {values['yaw_time_constant_s']}"
+        )
+    if values.get("beam_m", 1.0) <= 0.0:
+        raise InputError(f"{file}: '{where}.beam_m' must be > 0, got {values['beam_m']}")
     return GeoVessel(**values)
 
 
@@ -261,6 +274,10 @@ def _check_planner(planner: dict, file: Path) -> None:
     for key in ("time_budget_s", "step_m"):
         if planner[key] <= 0.0:
             raise InputError(f"{file}: 'planner.{key}' must be > 0, got {planner[key]}")
+    if planner["cross_track_allowance_m"] is not None and planner["cross_track_allowance_m"] < 0.0:
+        raise InputError(
+            f"{file}: 'planner.cross_track_allowance_m' must be >= 0, got {planner['cross_track_allowance_m']}"
+        )
     if planner["max_iterations"] < 1:
         raise InputError(f"{file}: 'planner.max_iterations' must be >= 1, got {planner['max_iterations']}")
     for key in ("w1", "w2"):
@@ -348,7 +365,8 @@ def build_problem(
     frame = area.frame
     own = scenario.own_ship
     east, north, course, speed = own.in_frame(frame)
-    own_ship = OwnShip(east, north, course, speed, own.length_m, 0, own.draught_m, own.turning_radius_m)
+    own_ship = OwnShip(east, north, course, speed, own.length_m, 0, own.draught_m, own.turning_radius_m, own.beam_m,
+                       own.yaw_time_constant_s)  # fmt: skip
     targets = [Vessel(*t.in_frame(frame), t.length_m, t.mmsi) for t in scenario.targets]
     goal = frame.to_local(scenario.goal[1], scenario.goal[0])
     route = [tuple(map(float, frame.to_local(lon, lat))) for lat, lon in scenario.nominal_route]
@@ -372,4 +390,5 @@ def planner_parameters(scenario: Scenario, **overrides: Any) -> PlannerParameter
         max_iterations=int(values["max_iterations"]),
         seed=int(values["seed"]),
     )
-    return PlannerParameters(w1=float(values["w1"]), w2=float(values["w2"]), search=search)
+    return PlannerParameters(w1=float(values["w1"]), w2=float(values["w2"]), search=search,
+                             cross_track_allowance_m=values["cross_track_allowance_m"])  # fmt: skip

@@ -1,30 +1,45 @@
 """An independent check of a plan against the raw chart and the targets' motion.
 
 It shares only the rule definitions with the planner (draught + clearance, the 8 L x 3.2 L domain,
-the encounter sectors), never its geometry or closed forms: the navigable area is rebuilt from the
-chart WITHOUT simplification, every leg must be covered by it, the own ship's position is sampled
-densely in time (`TIME_STEP_S`) against every target's ellipse and passing side, and the turn at
-every waypoint must fit its legs.
+the encounter sectors), never its geometry or closed forms:
+- the track is rebuilt from the waypoints alone, by the contract of garrt_msgs/WaypointSequence
+  (garrt_ais_sim.track_geometry: straight legs, fillets from each wheel-over point), not from the
+  planner's curves; the first leg must lie along the own ship's course (no turn on the spot), each
+  turn must be no tighter than the own ship's turning radius and fit its legs;
+- the navigable area is rebuilt from the chart WITHOUT simplification, and the hull swept along the
+  track (half the beam to each side) must lie inside it: the worst excursion and the least clearance
+  are measured, and the charted depth under the track is read from the raw depth areas;
+- the own ship's position is sampled densely in time (`TIME_STEP_S`) along the track against every
+  target's ellipse and passing side;
+- with `simulate`, the simulated own ship of garrt_ais_sim follows the waypoints: its hull must stay
+  in the safe water and its track within the plan's cross-track allowance of the planned track.
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 import shapely
 from shapely.geometry.base import BaseGeometry
 
+from garrt_ais_sim.own_ship_simulation import sail, simulated_ship
+from garrt_ais_sim.track_geometry import sample_track, waypoint_track
+from garrt_ais_sim.vessel_model import ShipState
+from garrt_enc.charted_depth import nearest_distances
 from garrt_enc.navigable_area import NavigableArea
 from garrt_planner.encounter.colregs import Encounter, assess
 from garrt_planner.encounter.kinematics import OwnShip, Vessel
 from garrt_planner.encounter.target_domain import DOMAIN_LENGTH_FACTOR, DOMAIN_WIDTH_FACTOR
 from garrt_planner.planning.scenario import Scenario, build_problem, load_area
+from garrt_planner.search.motion_validator import default_cross_track_allowance
 
 TIME_STEP_S = 0.5  # own-ship position sampling for the target checks
+TRACK_SPACING_M = 1.0  # track sampling for the clearance figures (exact hull test besides)
 END_TOLERANCE_M = 1.0  # first waypoint vs own ship, last vs goal
-LENGTH_TOLERANCE_M = 1e-6  # legs vs wheel-over distances
+LENGTH_TOLERANCE_M = 1e-3  # legs vs wheel-over distances, turn radii vs the turning radius
+COURSE_TOLERANCE_DEG = 0.5  # first leg vs the own ship's course
 CHECKED_STATUSES = ("SUCCESS", "NO_RISK", "STAND_ON")
 
 
@@ -39,30 +54,28 @@ class Violation:
         return f"{self.kind}{where}: {self.message}"
 
 
-def _sample_path(points: np.ndarray, speed: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Positions every TIME_STEP_S along the path, their times and their leg indices."""
-    legs = np.linalg.norm(np.diff(points, axis=0), axis=1)
-    arrival = np.concatenate([[0.0], np.cumsum(legs)]) / speed
-    times = np.append(np.arange(0.0, arrival[-1], TIME_STEP_S), arrival[-1])
-    leg = np.clip(np.searchsorted(arrival, times, side="right") - 1, 0, len(legs) - 1)
-    frac = np.where(
-        legs[leg] > 0, (times - arrival[leg]) * speed / np.where(legs[leg] > 0, legs[leg], 1.0), 0.0
-    )
-    positions = points[leg] + frac[:, None] * (points[leg + 1] - points[leg])
-    return positions, times, leg
+@dataclass
+class TrackCheck:
+    """What the check of one track found: its violations and its figures."""
+
+    violations: list[Violation] = field(default_factory=list)
+    worst_excursion_m: float = -math.inf  # how far the hull's edge comes past the safe water (< 0: clear)
+    min_clearance_m: float = math.inf  # least distance from the hull's edge to unsafe water
+    simulated: TrackCheck | None = None  # the simulated own ship's track, when asked for
+    max_deviation_m: float = math.nan  # of the simulated track from the planned one
 
 
 def _in_target_frame(
     positions: np.ndarray, times: np.ndarray, target: Vessel
 ) -> tuple[np.ndarray, np.ndarray]:
-    """(ahead, starboard) of each own-ship position relative to the target at that time."""
+    """(ahead, starboard) of each own-ship position (east, north) relative to the target at that time."""
     sin_c, cos_c = math.sin(target.course), math.cos(target.course)
     de = positions[:, 0] - (target.east + target.speed * sin_c * times)
     dn = positions[:, 1] - (target.north + target.speed * cos_c * times)
     return de * sin_c + dn * cos_c, de * cos_c - dn * sin_c
 
 
-def _side_crossings(crossing: np.ndarray, other: np.ndarray) -> np.ndarray:
+def _side_crossings(crossing: np.ndarray, other: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """The other coordinate, interpolated, wherever the crossing coordinate changes sign."""
     c0, c1 = crossing[:-1], crossing[1:]
     change = np.flatnonzero(np.sign(c0) * np.sign(c1) <= 0.0)
@@ -72,18 +85,21 @@ def _side_crossings(crossing: np.ndarray, other: np.ndarray) -> np.ndarray:
 
 
 def check_targets(
-    points: np.ndarray, own: OwnShip, targets: list[Vessel], encounters: list[Encounter]
+    positions: np.ndarray, times: np.ndarray, targets: list[Vessel], encounters: list[Encounter]
 ) -> list[Violation]:
+    """Comfort zones and passing sides along own-ship positions (east, north) at their times."""
     out = []
-    positions, times, leg = _sample_path(points, own.speed)
     for target, encounter in zip(targets, encounters, strict=True):
         ahead, starboard = _in_target_frame(positions, times, target)
         a, b = 0.5 * DOMAIN_LENGTH_FACTOR * target.length, 0.5 * DOMAIN_WIDTH_FACTOR * target.length
         inside = np.flatnonzero((ahead / a) ** 2 + (starboard / b) ** 2 < 1.0 - 1e-9)
         if len(inside):
-            k = inside[0]
-            out.append(Violation("domain", f"inside the comfort zone of target {target.mmsi} at t = {times[k]:.1f} s",
-                                 int(leg[k])))  # fmt: skip
+            out.append(
+                Violation(
+                    "domain",
+                    f"inside the comfort zone of target {target.mmsi} at t = {times[inside[0]]:.1f} s",
+                )
+            )
         if encounter == Encounter.HEAD_ON:  # abeam of the target: it must be on its port side
             value, where = _side_crossings(ahead, starboard)
             rule = "head-on: passes the target on its starboard side (must be port to port)"
@@ -94,81 +110,157 @@ def check_targets(
             continue
         bad = np.flatnonzero(value >= 0.0)
         if len(bad):
-            k = where[bad[0]]
             out.append(
-                Violation("colregs", f"target {target.mmsi} {rule} at t = {times[k]:.1f} s", int(leg[k]))
+                Violation("colregs", f"target {target.mmsi} {rule} at t = {times[where[bad[0]]]:.1f} s")
             )
     return out
 
 
-def check_turns(points: np.ndarray, own: OwnShip) -> list[Violation]:
-    legs = np.diff(points, axis=0)
-    courses = np.arctan2(legs[:, 0], legs[:, 1])
-    previous = np.concatenate([[own.course], courses[:-1]])
-    change = np.abs((courses - previous + math.pi) % (2.0 * math.pi) - math.pi)
-    wheel_over = np.append(own.turning_radius * np.tan(change / 2.0), 0.0)
-    lengths = np.linalg.norm(legs, axis=1)
+def check_turns(waypoints: np.ndarray, own: OwnShip, turning_radius: float) -> list[Violation]:
+    """The contract of the waypoints: first leg along the own ship's course, turns no tighter than the
+    turning radius (the planner's and the own ship's), legs that hold the wheel-overs at both ends."""
     out = []
-    for i in np.flatnonzero(lengths + LENGTH_TOLERANCE_M < wheel_over[:-1] + wheel_over[1:]):
+    points, radii = waypoints[:, :2], waypoints[:, 2]  # north, east
+    legs = np.diff(points, axis=0)
+    courses = np.arctan2(legs[:, 1], legs[:, 0])
+    off_course = math.degrees(abs((courses[0] - own.course + math.pi) % (2.0 * math.pi) - math.pi))
+    if off_course > COURSE_TOLERANCE_DEG:
+        out.append(Violation("turn", f"the first leg is {off_course:.1f} deg off the own ship's course: "
+                                     "a turn on the spot", 0))  # fmt: skip
+    lengths = np.hypot(*legs.T)
+    for i in np.flatnonzero(lengths + LENGTH_TOLERANCE_M < radii[:-1] + radii[1:]):
         out.append(Violation("turn", f"leg of {lengths[i]:.0f} m is shorter than the wheel-over distances "
-                                     f"{wheel_over[i]:.0f} + {wheel_over[i + 1]:.0f} m of its turns", int(i)))  # fmt: skip
+                                     f"{radii[i]:.0f} + {radii[i + 1]:.0f} m of its turns", int(i)))  # fmt: skip
+    change = np.abs((courses[1:] - courses[:-1] + math.pi) % (2.0 * math.pi) - math.pi)
+    radius = np.where(change > 1e-9, radii[1:-1] / np.tan(np.maximum(change, 1e-12) / 2.0), math.inf)
+    tightest = max(turning_radius, own.turning_radius)
+    for i in np.flatnonzero(radius < tightest - LENGTH_TOLERANCE_M * max(1.0, tightest)):
+        out.append(Violation("turn", f"the turn at waypoint {i + 1} has a radius of {radius[i]:.0f} m, tighter "
+                                     f"than {tightest:.0f} m", int(i)))  # fmt: skip
     return out
 
 
-def check_water(points: np.ndarray, water: BaseGeometry) -> list[Violation]:
-    shapely.prepare(water)
-    lines = shapely.linestrings(np.stack([points[:-1], points[1:]], axis=1))
-    return [
-        Violation("water", "leaves the navigable area of the unsimplified chart", int(i))
-        for i in np.flatnonzero(~shapely.covers(water, lines))
-    ]
+def check_water(track: np.ndarray, water: BaseGeometry, half_beam_m: float) -> TrackCheck:
+    """The hull swept along (n, 2) [east, north] track points against the safe water."""
+    check = TrackCheck()
+    inside = shapely.contains_xy(water, track[:, 0], track[:, 1])
+    distance = nearest_distances(track, water)
+    edge = np.where(inside, distance, -distance) - half_beam_m  # hull edge to unsafe water, < 0 past it
+    check.min_clearance_m = float(edge.min())
+    check.worst_excursion_m = float(-edge.min())
+    # between the sampled points too: the swept hull as one polygon (its round ends within 0.1 % of the beam)
+    hull = shapely.buffer(shapely.LineString(track), half_beam_m, quad_segs=32) if half_beam_m > 0 else None
+    if hull is not None and not water.covers(hull) and check.min_clearance_m >= -LENGTH_TOLERANCE_M:
+        outside = shapely.get_coordinates(hull.difference(water))
+        check.worst_excursion_m = float(nearest_distances(outside, water).max()) if len(outside) else 0.0
+        check.min_clearance_m = -check.worst_excursion_m
+    if check.min_clearance_m < -LENGTH_TOLERANCE_M:
+        k = int(edge.argmin())
+        check.violations.append(Violation("water", f"the hull (half beam {half_beam_m:.1f} m) comes "
+                                                   f"{-edge[k]:.1f} m past the safe water of the unsimplified chart "
+                                                   f"at east {track[k, 0]:.0f} m, north {track[k, 1]:.0f} m"))  # fmt: skip
+    return check
 
 
-def verify_points(
-    points: np.ndarray,
+def verify_waypoints(
+    waypoints: np.ndarray,
+    turning_radius: float,
     own: OwnShip,
     goal: tuple[float, float],
     water: BaseGeometry,
     targets: list[Vessel],
     status: str = "SUCCESS",
-) -> list[Violation]:
-    """Every violation of a path (local-frame (k, 2) points) sailed by the own ship from t = 0."""
-    points = np.asarray(points, float)
+) -> TrackCheck:
+    """Every violation of (k, 3) waypoints [north, east, acceptance radius] sailed by the own ship from t = 0."""
+    waypoints = np.asarray(waypoints, float)
+    start_gap = float(np.hypot(waypoints[0, 1] - own.east, waypoints[0, 0] - own.north))
+    goal_gap = float(np.hypot(waypoints[-1, 1] - goal[0], waypoints[-1, 0] - goal[1]))
     out = []
-    start_gap, goal_gap = (
-        np.hypot(*(points[0] - own.position)),
-        np.hypot(*(points[-1] - np.asarray(goal, float))),
-    )
     if start_gap > END_TOLERANCE_M:
         out.append(Violation("start", f"first waypoint is {start_gap:.1f} m from the own ship"))
     if goal_gap > END_TOLERANCE_M:
         out.append(Violation("goal", f"last waypoint is {goal_gap:.1f} m from the goal"))
-    out += check_water(points, water)
-    out += check_turns(points, own)
+    out += check_turns(waypoints, own, turning_radius)
+    north_east, along = sample_track(waypoint_track(waypoints), TRACK_SPACING_M)
+    track = north_east[:, ::-1]
+    check = check_water(track, water, 0.5 * own.beam)
     if status != "STAND_ON":  # a stand-on vessel keeps course and speed: the others keep clear
-        out += check_targets(points, own, targets, [a.encounter for a in assess(own, targets)])
-    return out
+        times = along / own.speed
+        step = max(1, int(TIME_STEP_S * own.speed / TRACK_SPACING_M))
+        out += check_targets(
+            track[::step], times[::step], targets, [a.encounter for a in assess(own, targets)]
+        )
+    check.violations = out + check.violations
+    return check
 
 
-def verify_plan(scenario: Scenario, plan: dict, area: NavigableArea | None = None) -> list[Violation]:
-    """Every violation of a PLAN.json document (as a dict) in its scenario; [] when the plan is clean.
+def check_simulated(
+    waypoints: np.ndarray, own: OwnShip, water: BaseGeometry, allowance_m: float
+) -> TrackCheck:
+    """The simulated own ship (garrt_ais_sim) following the waypoints from its state at t = 0: its hull
+    in the safe water, and its track within `allowance_m` of the planned one."""
+    state = ShipState(own.north, own.east, own.course, own.speed)
+    ship = simulated_ship(state, own.length, max(own.turning_radius, 1.0), own.yaw_time_constant_s)
+    planned_ne, along = sample_track(waypoint_track(waypoints), TRACK_SPACING_M)
+    limit_s = 2.0 * float(along[-1]) / own.speed + 600.0
+    sailed = sail(ship, [tuple(w) for w in waypoints], TIME_STEP_S, limit_s)
+    track = sailed[:, [2, 1]]
+    check = check_water(track, water, 0.5 * own.beam)
+    check.max_deviation_m = float(
+        shapely.distance(shapely.LineString(planned_ne[:, ::-1]), shapely.points(track)).max()
+    )
+    if check.max_deviation_m > allowance_m + LENGTH_TOLERANCE_M:
+        check.violations.append(Violation("track", f"the simulated ship strays {check.max_deviation_m:.1f} m from the "
+                                                   f"planned track, more than the allowance of {allowance_m:.1f} m"))  # fmt: skip
+    if sailed[-1, 0] >= limit_s:
+        check.violations.append(
+            Violation("track", f"the simulated ship did not finish the plan in {limit_s:.0f} s")
+        )
+    return check
+
+
+def _plan_waypoints(plan: dict, frame) -> np.ndarray | list[Violation]:
+    """(k, 3) [north, east, acceptance radius] of a PLAN.json's waypoints, or why they cannot be read."""
+    try:
+        lon = np.array([w["lon"] for w in plan["waypoints"]], float)
+        lat = np.array([w["lat"] for w in plan["waypoints"]], float)
+        radius = np.array([w.get("acceptance_radius", 0.0) for w in plan["waypoints"]], float)
+    except (KeyError, TypeError, ValueError, AttributeError) as error:
+        return [Violation("plan", f"waypoints need numeric lat, lon and acceptance_radius: {error}")]
+    if not (np.isfinite(lon).all() and np.isfinite(lat).all() and np.isfinite(radius).all()):
+        return [Violation("plan", "a waypoint has a null, NaN or infinite lat, lon or acceptance radius")]
+    east, north = frame.to_local(lon, lat)
+    return np.column_stack([north, east, radius])
+
+
+def verify_plan(
+    scenario: Scenario, plan: dict, area: NavigableArea | None = None, simulate: bool = False
+) -> TrackCheck:
+    """The check of a PLAN.json document (as a dict) in its scenario; no violations when the plan is clean.
 
     `area`: the unsimplified navigable area when already built (otherwise rebuilt from the chart).
+    `simulate`: also sail the waypoints with the simulated own ship and check its track.
     """
     status = plan.get("status")
-    waypoints = plan.get("waypoints") or []
     if status not in CHECKED_STATUSES:
-        return [Violation("plan", f"status {status}: the plan has no path to follow")]
-    if len(waypoints) < 2:
-        return [Violation("plan", f"status {status} but {len(waypoints)} waypoint(s)")]
-    try:
-        lon = np.array([w["lon"] for w in waypoints], float)
-        lat = np.array([w["lat"] for w in waypoints], float)
-    except (KeyError, TypeError, ValueError) as error:
-        return [Violation("plan", f"waypoints need numeric lat and lon: {error}")]
-    if not (np.isfinite(lon).all() and np.isfinite(lat).all()):
-        return [Violation("plan", "a waypoint has a null, NaN or infinite lat or lon")]
+        return TrackCheck([Violation("plan", f"status {status}: the plan has no path to follow")])
+    if len(plan.get("waypoints") or []) < 2:
+        return TrackCheck(
+            [Violation("plan", f"status {status} but {len(plan.get('waypoints') or [])} waypoint(s)")]
+        )
     area = area if area is not None else load_area(scenario, simplify=False)
+    waypoints = _plan_waypoints(plan, area.frame)
+    if isinstance(waypoints, list):
+        return TrackCheck(waypoints)
     problem = build_problem(scenario, area)
-    points = np.column_stack(area.frame.to_local(lon, lat))
-    return verify_points(points, problem.own_ship, problem.goal, area.geometry, problem.targets, status)
+    radius = plan.get("turning_radius_m", problem.own_ship.turning_radius)
+    if not isinstance(radius, int | float) or not math.isfinite(radius):
+        return TrackCheck([Violation("plan", f"turning_radius_m must be a number, got {radius!r}")])
+    check = verify_waypoints(waypoints, float(radius), problem.own_ship, problem.goal, area.geometry,
+                             problem.targets, status)  # fmt: skip
+    if simulate:
+        allowance = plan.get("lateral_margin_m", math.nan) - 0.5 * problem.own_ship.beam
+        if not math.isfinite(allowance):
+            allowance = default_cross_track_allowance(problem.own_ship)
+        check.simulated = check_simulated(waypoints, problem.own_ship, area.geometry, allowance)
+    return check

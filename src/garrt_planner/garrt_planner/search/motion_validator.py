@@ -1,90 +1,183 @@
-"""Which edges and paths the own ship may sail: water, target domains over time, COLREGs sides, turns.
+"""Which motions the own ship may sail: the swept track in safe water, clear of the targets, on the right side.
 
-Every edge is checked exactly: `shapely.covers` of the segment by the prepared navigable geometry
-(never points along it), the target domains and passing-side rules in closed form on the edge's
-time interval (the own ship sails at constant speed from t = 0 at the start).
+A motion is a curve of `steering` (turns of the own ship's turning radius joined by a straight),
+sampled as a polyline whose chords lie at most `chord_error_m` inside the true arcs. It is valid when
 
-Turns: a track controller starts turning a wheel-over distance R_min * tan(dchi / 2) before a
-waypoint with course change dchi and finishes as far after it, so each leg must be at least the sum
-of the wheel-over distances at its two ends; the first leg starts with the turn from the current course.
+- the polyline, grown by the lateral margin (half the beam plus the cross-track allowance of the track
+  controller) plus the chord error, lies inside the navigable area: exactly, as `shapely.covers` of the
+  polyline by the area eroded by that distance, never a test of points along it;
+- no chord, sailed at the own ship's constant speed from the motion's start time, enters a target's
+  comfort zone (closed form per chord, see encounter/target_domain.py) or breaks a passing-side rule.
+
+Nothing here knows the tree: the search hands in motions and start times and gets booleans back.
 """
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, field
+from functools import cached_property
 
 import numpy as np
+import shapely
 
 from garrt_enc.navigable_area import NavigableArea
 from garrt_planner.encounter.colregs import SideRule
-from garrt_planner.encounter.kinematics import OwnShip, TargetSet, Vessel, arrival_times, headings, wrap_angle
+from garrt_planner.encounter.kinematics import OwnShip, TargetSet, Vessel
 from garrt_planner.encounter.target_domain import edges_enter_domains, semi_axes_of
+from garrt_planner.search.steering import Curves, turn_straight_turn, turn_then_straight
+
+CHORD_ERROR_M = 1.0  # the turns' polylines lie at most this far inside the true arcs
+# A ship whose yaw rate lags its rudder by the Nomoto time constant T cannot follow the jump in
+# curvature where a straight meets an arc of radius R: even with the turn started U T early (as
+# garrt_ais_sim's track controller does) it strays about (U T)^2 / R from the track: 0.6-1.2 times
+# that in closed-loop runs of 50-300 m ships at R = 2-4 L, the largest in turns of over 90 degrees.
+CROSS_TRACK_LAG_FACTOR = 1.25
+MIN_CROSS_TRACK_ALLOWANCE_M = 10.0  # straights and gentle turns: a track controller's steady error
 
 
-def wheel_over_distance(turning_radius: float, course_change: np.ndarray | float) -> np.ndarray:
-    """R_min * tan(|dchi| / 2): the distance before (and after) a waypoint that a turn needs."""
-    half = np.abs(np.asarray(course_change, float)) / 2.0
-    return np.where(
-        half < math.pi / 2.0, turning_radius * np.tan(np.minimum(half, math.pi / 2.0 - 1e-12)), np.inf
-    )
+def default_cross_track_allowance(own: OwnShip) -> float:
+    """How far the ship may stray from its planned track: CROSS_TRACK_LAG_FACTOR (U T)^2 / R, at least
+    MIN_CROSS_TRACK_ALLOWANCE_M."""
+    if own.turning_radius <= 0.0:
+        return MIN_CROSS_TRACK_ALLOWANCE_M
+    lag = own.speed * own.yaw_time_constant_s
+    return max(MIN_CROSS_TRACK_ALLOWANCE_M, CROSS_TRACK_LAG_FACTOR * lag * lag / own.turning_radius)
 
 
-def turn_wheel_overs(points: np.ndarray, initial_course: float, turning_radius: float) -> np.ndarray:
-    """Wheel-over distance at each vertex of a path: the first from the current course, none at the goal."""
-    legs = headings(points[:-1], points[1:])
-    incoming = np.concatenate([[initial_course], legs[:-1]])
-    return np.concatenate([wheel_over_distance(turning_radius, wrap_angle(legs - incoming)), [0.0]])
+@dataclass(frozen=True)
+class Motions:
+    """k curves and their polylines (made when first needed): points (k, m, 2), each within
+    `chord_error_m` inside the true arcs, and the arc length at each point (k, m)."""
+
+    curves: Curves
+    chord_error_m: float
+
+    def __len__(self) -> int:
+        return len(self.curves)
+
+    @property
+    def length(self) -> np.ndarray:
+        return self.curves.length
+
+    @cached_property
+    def _polylines(self) -> tuple[np.ndarray, np.ndarray]:
+        return self.curves.points(self.chord_error_m)
+
+    @property
+    def points(self) -> np.ndarray:
+        return self._polylines[0]
+
+    @property
+    def arc_length(self) -> np.ndarray:
+        return self._polylines[1]
+
+    def select(self, index: np.ndarray) -> Motions:
+        return Motions(self.curves.select(index), self.chord_error_m)
+
+    def chords(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """Every chord of every motion: starts, ends (k (m - 1), 2) and their arc lengths s0, s1."""
+        p, s = self.points, self.arc_length
+        return (
+            p[:, :-1].reshape(-1, 2),
+            p[:, 1:].reshape(-1, 2),
+            s[:, :-1].reshape(-1),
+            s[:, 1:].reshape(-1),
+        )
 
 
-def legs_fit_turns(points: np.ndarray, initial_course: float, turning_radius: float) -> np.ndarray:
-    """True for each leg long enough for the wheel-over distances at both of its ends."""
-    wheel_over = turn_wheel_overs(points, initial_course, turning_radius)
-    lengths = np.linalg.norm(np.diff(points, axis=0), axis=1)
-    return lengths >= wheel_over[:-1] + wheel_over[1:]
+@dataclass(frozen=True)
+class ShipMotion:
+    """How the own ship moves between states: curves of its turning radius, sampled into polylines."""
+
+    turning_radius: float
+    chord_error_m: float = CHORD_ERROR_M
+
+    def sampled(self, curves: Curves) -> Motions:
+        return Motions(curves, self.chord_error_m)
+
+    def to_points(self, starts: np.ndarray, courses: np.ndarray, points: np.ndarray) -> Motions:
+        """From states (starts, courses) to points, arriving on whatever course the turn gives."""
+        return self.sampled(turn_then_straight(starts, courses, points, self.turning_radius))
+
+    def to_states(
+        self, starts: np.ndarray, courses: np.ndarray, points: np.ndarray, end_courses: np.ndarray
+    ) -> Motions:
+        """From states to states: arriving on the given courses."""
+        return self.sampled(turn_straight_turn(starts, courses, points, end_courses, self.turning_radius))
 
 
 @dataclass
-class Feasibility:
-    """The constraints of one planning problem; the planner's `Feasible`."""
+class MotionValidator:
+    """The constraints of one planning problem on the own ship's motions."""
 
     area: NavigableArea
     own_ship: OwnShip
-    targets: list[Vessel] = field(default_factory=list)  # every target's domain is kept clear
+    targets: list[Vessel] = field(default_factory=list)  # every target's comfort zone is kept clear
     side_rules: list[SideRule] = field(default_factory=list)  # passing sides of give-way targets
+    cross_track_allowance_m: float | None = None  # None: default_cross_track_allowance(own_ship)
     domain_margin_m: float = 0.0  # added to both semi-axes of every comfort zone
 
     def __post_init__(self) -> None:
+        if self.cross_track_allowance_m is None:
+            self.cross_track_allowance_m = default_cross_track_allowance(self.own_ship)
+        self.motion = ShipMotion(self.own_ship.turning_radius)
         self.target_set = TargetSet(self.targets)
         self.semi_axes = semi_axes_of(self.target_set) + self.domain_margin_m
         self.time_dependent = bool(self.targets)
+        self.water = self.area.eroded(self.lateral_margin_m + self.motion.chord_error_m)
 
-    def in_water(self, starts: np.ndarray, ends: np.ndarray) -> np.ndarray:
-        return self.area.covers_segments(starts, ends)
+    @property
+    def lateral_margin_m(self) -> float:
+        """How far the track keeps from unsafe water: half the beam plus the cross-track allowance."""
+        return 0.5 * self.own_ship.beam + self.cross_track_allowance_m
 
-    def clear_of_targets(
-        self, starts: np.ndarray, ends: np.ndarray, t0: np.ndarray, t1: np.ndarray
-    ) -> np.ndarray:
-        """True for each edge sailed over [t0, t1] that enters no domain and breaks no side rule."""
-        a, b = self.target_set.body_motion(np.atleast_2d(starts), np.atleast_2d(ends), t0, t1)
-        ok = ~edges_enter_domains(a, b, self.semi_axes).any(axis=0)
+    @property
+    def speed(self) -> float:
+        return self.own_ship.speed
+
+    def point_clear(self, east: float, north: float) -> bool:
+        """Whether a point lies in the water left at the lateral margin."""
+        return bool(shapely.intersects_xy(self.water, east, north))
+
+    def in_water(self, motions: Motions) -> np.ndarray:
+        """True for each motion whose swept track lies in safe water at the lateral margin."""
+        if not len(motions):
+            return np.zeros(0, bool)
+        return shapely.covers(self.water, shapely.linestrings(motions.points))
+
+    def clear_of_targets(self, motions: Motions, t0: np.ndarray) -> np.ndarray:
+        """True for each motion, sailed from time t0, that enters no comfort zone and breaks no side rule."""
+        k = len(motions)
+        if not self.time_dependent or not k:
+            return np.ones(k, bool)
+        starts, ends, s0, s1 = motions.chords()
+        start_times = np.repeat(np.broadcast_to(np.asarray(t0, float), (k,)), motions.points.shape[1] - 1)
+        a, b = self.target_set.body_motion(
+            starts, ends, start_times + s0 / self.speed, start_times + s1 / self.speed
+        )
+        bad = edges_enter_domains(a, b, self.semi_axes).any(axis=0)
         for rule in self.side_rules:
-            ok &= ~rule.violated(a[rule.target_index], b[rule.target_index])
-        return ok
+            bad |= rule.violated(a[rule.target_index], b[rule.target_index])
+        return ~bad.reshape(k, -1).any(axis=1)
 
-    def edges(self, starts: np.ndarray, ends: np.ndarray, t0: np.ndarray, t1: np.ndarray) -> np.ndarray:
-        """Water and targets together (turns depend on the neighbouring edges: see `path`)."""
-        ok = self.in_water(starts, ends)
+    def valid(self, motions: Motions, t0: np.ndarray) -> np.ndarray:
+        """Water and targets together; the target test only for motions in water."""
+        ok = np.isfinite(motions.length)
+        ok[ok] = self.in_water(motions.select(np.flatnonzero(ok)))
         if self.time_dependent and ok.any():
-            ok[ok] = self.clear_of_targets(starts[ok], ends[ok], np.asarray(t0)[ok], np.asarray(t1)[ok])
+            sel = np.flatnonzero(ok)
+            t0 = np.broadcast_to(np.asarray(t0, float), (len(motions),))
+            ok[sel] = self.clear_of_targets(motions.select(sel), t0[sel])
         return ok
 
-    def path(self, points: np.ndarray) -> bool:
-        """Every leg of a path from the own ship's position at t = 0, including its turns."""
-        points = np.asarray(points, float)
-        if len(points) < 2:
-            return False
-        times = arrival_times(points, self.own_ship.speed)
-        ok = self.edges(points[:-1], points[1:], times[:-1], times[1:])
-        ok &= legs_fit_turns(points, self.own_ship.course, self.own_ship.turning_radius)
-        return bool(ok.all())
+    def track_in_water(self, curves: Curves) -> bool:
+        """A whole track in safe water at the lateral margin (targets not looked at)."""
+        return bool(self.in_water(self.motion.sampled(curves)).all()) and bool(
+            np.isfinite(curves.length).all()
+        )
+
+    def track_valid(self, curves: Curves) -> bool:
+        """A whole track (consecutive curves from the own ship's state at t = 0) in water and clear."""
+        motions = self.motion.sampled(curves)
+        t0 = np.concatenate([[0.0], np.cumsum(curves.length)[:-1]]) / self.speed
+        return bool(self.valid(motions, t0).all())

@@ -1,62 +1,145 @@
-"""The grounding-aware cost c(sigma) = w1 * integral of (1 - F) ds + w2 * length (the paper's eq. for c).
+"""The planning objective c(sigma) = w1 * integral of (1 - F) ds + w2 * length (the paper's cost), as terms.
 
 F is the normalised kernel density of historical AIS positions (max 1), so (1 - F) is the
-discomfort of sailing where few vessels of this draught have sailed. The integral over arc length
-makes the cost additive over edges, as RRT* needs. Without a density, or with w1 = 0, the cost is
-w2 * length. Because (1 - F) >= 0, every path costs at least w2 * its length: the admissible
-heuristic behind informed sampling.
+discomfort of sailing where few vessels of this draught have sailed. Both terms are integrals over
+the arc length of the track the ship sails (turns included), so the cost is additive over motions, as
+RRT* needs. Each term also gives an admissible lower bound of its cost over a straight-line
+distance: the length term w2 * d, the density term 0 (1 - F may be 0 everywhere). Their sum bounds
+every path from below, and the set of points through which a path could still beat a cost c_best is
+the ellipse with foci start and goal and transverse diameter c_best / (sum of the bounds' rates):
+the informed set of Gammell et al. (2014).
 """
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
+from functools import cached_property
 from typing import Protocol
 
 import numpy as np
 
+from garrt_planner.search.motion_validator import Motions
+
 
 class DensityField(Protocol):
-    """What the cost needs of a density grid (garrt_planner.density.grid.DensityGrid provides it)."""
+    """What the density term needs of a grid (garrt_planner.density.grid.DensityGrid provides it):
+    F at cell centres north0 + i * resolution_m, east0 + j * resolution_m, bilinear between them."""
 
-    def edge_costs(self, starts: np.ndarray, ends: np.ndarray) -> np.ndarray:
-        """Integral of (1 - F) ds along each segment, metres."""
+    values: np.ndarray  # (rows, cols)
+    north0: float
+    east0: float
+    resolution_m: float
+
+
+class Term(Protocol):
+    """One additive term of the objective."""
+
+    def motion_costs(self, motions: Motions) -> np.ndarray: ...
+
+    def motion_bounds(self, motions: Motions) -> tuple[np.ndarray, np.ndarray]:
+        """Lower and upper bounds of motion_costs, cheaper than the costs."""
+        ...
+
+    @property
+    def bound_rate(self) -> float:
+        """The term's admissible lower bound per metre of straight-line distance."""
         ...
 
 
 @dataclass(frozen=True)
-class PathCost:
-    w1: float = 1.0
-    w2: float = 1.0
-    density: DensityField | None = None
+class LengthTerm:
+    """w2 * length of the swept track."""
 
-    def __post_init__(self) -> None:
-        for name in ("w1", "w2"):
-            value = getattr(self, name)
-            if not (np.isfinite(value) and value >= 0.0):
-                raise ValueError(f"cost weight {name} must be finite and >= 0, got {value}")
-        if self.w1 == 0.0 and self.w2 == 0.0:
-            raise ValueError("cost weights w1 and w2 are both 0: every path would cost nothing")
+    weight: float
+
+    def motion_costs(self, motions: Motions) -> np.ndarray:
+        return self.weight * motions.length
+
+    def motion_bounds(self, motions: Motions) -> tuple[np.ndarray, np.ndarray]:
+        cost = self.motion_costs(motions)
+        return cost, cost
+
+    @property
+    def bound_rate(self) -> float:
+        return self.weight
+
+
+@dataclass(frozen=True)
+class DensityTerm:
+    """w1 * integral of (1 - F) along the track, F sampled at most half a grid cell apart (trapezoid rule)."""
+
+    weight: float
+    density: DensityField
+
+    @cached_property
+    def _values(self) -> np.ndarray:
+        return np.ascontiguousarray(self.density.values, dtype=np.float64)
+
+    def motion_costs(self, motions: Motions) -> np.ndarray:
+        grid = self.density
+        return self.weight * motions.curves.discomfort(
+            self._values, grid.north0, grid.east0, grid.resolution_m
+        )
+
+    def motion_bounds(self, motions: Motions) -> tuple[np.ndarray, np.ndarray]:
+        return np.zeros(len(motions)), self.weight * motions.length  # 0 <= 1 - F <= 1
+
+    @property
+    def bound_rate(self) -> float:
+        return 0.0
+
+
+@dataclass(frozen=True)
+class Objective:
+    """The sum of its terms."""
+
+    terms: tuple[Term, ...]
+
+    def motion_costs(self, motions: Motions) -> np.ndarray:
+        cost = self.terms[0].motion_costs(motions)
+        for term in self.terms[1:]:
+            cost = cost + term.motion_costs(motions)
+        return cost
+
+    def motion_bounds(self, motions: Motions) -> tuple[np.ndarray, np.ndarray]:
+        """Lower and upper bounds of motion_costs, cheaper than the costs."""
+        low, high = self.terms[0].motion_bounds(motions)
+        for term in self.terms[1:]:
+            lo, hi = term.motion_bounds(motions)
+            low, high = low + lo, high + hi
+        return low, high
+
+    @property
+    def bound_rate(self) -> float:
+        return sum(term.bound_rate for term in self.terms)
+
+    def lower_bound(self, distance: np.ndarray | float) -> np.ndarray | float:
+        """An admissible lower bound of the cost of any track between points this far apart."""
+        return self.bound_rate * np.asarray(distance)
+
+    def informed_diameter(self, best_cost: float) -> float | None:
+        """Transverse diameter of the informed ellipse for a path of this cost; None when unbounded."""
+        rate = self.bound_rate
+        return best_cost / rate if rate > 0.0 and math.isfinite(best_cost) else None
 
     @property
     def uses_density(self) -> bool:
-        """False when w1 has no effect (no density or w1 = 0)."""
-        return self.density is not None and self.w1 > 0.0
+        return any(isinstance(term, DensityTerm) for term in self.terms)
 
-    def edge_costs(self, starts: np.ndarray, ends: np.ndarray) -> np.ndarray:
-        # np.atleast_2d costs more than these checks on the planner's hot path
-        starts, ends = np.asarray(starts), np.asarray(ends)
-        starts = starts[None] if starts.ndim == 1 else starts
-        ends = ends[None] if ends.ndim == 1 else ends
-        lengths = np.hypot(ends[:, 0] - starts[:, 0], ends[:, 1] - starts[:, 1])
-        cost = self.w2 * lengths
-        if self.uses_density:
-            cost = cost + self.w1 * np.asarray(self.density.edge_costs(starts, ends), float)
-        return cost
 
-    def path_cost(self, points: np.ndarray) -> float:
-        points = np.asarray(points, float)
-        return float(self.edge_costs(points[:-1], points[1:]).sum()) if len(points) > 1 else 0.0
-
-    def lower_bound(self, distance: np.ndarray | float) -> np.ndarray | float:
-        """An admissible lower bound of the cost to cover a straight-line distance."""
-        return self.w2 * np.asarray(distance)
+def grounding_aware_objective(w1: float, w2: float, density: DensityField | None) -> Objective:
+    """The paper's cost: the density term (when there is a density and w1 > 0) plus the length term."""
+    for name, value in (("w1", w1), ("w2", w2)):
+        if not (math.isfinite(value) and value >= 0.0):
+            raise ValueError(f"cost weight {name} must be finite and >= 0, got {value}")
+    if w1 == 0.0 and w2 == 0.0:
+        raise ValueError("cost weights w1 and w2 are both 0: every path would cost nothing")
+    terms: list[Term] = []
+    if density is not None and w1 > 0.0:
+        terms.append(DensityTerm(w1, density))
+    if w2 > 0.0:
+        terms.append(LengthTerm(w2))
+    if not terms:
+        raise ValueError("w2 = 0 and no density for w1: every path would cost nothing")
+    return Objective(tuple(terms))
