@@ -5,6 +5,12 @@ SHELL := /bin/bash
 VENV_STAMP := .venv/.garrt-installed
 BUILD_STAMP := install/.garrt-built
 BENCH_STAMP := .venv/.garrt-bench-installed
+# The vendored ROS 2 tools (ros2 CLI, launch, launch_ros, launch_testing), built as an underlay in
+# .venv/ros2-jazzy when their sources are beside the checkout; without them `ros2 ...`, `ros2 launch`
+# and `garrt sim` are unavailable and the tests that need them skip.
+ROS2_VENDOR ?= $(or $(GARRT_ROS2_VENDOR),../shared/vendor/ros2-jazzy)
+ROS2_TOOLS_STAMP := .venv/ros2-jazzy/.garrt-built
+ROS2_TOOLS_SOURCES := $(shell find $(ROS2_VENDOR) -type f 2>/dev/null)
 REQUIREMENTS := requirements/ros-jazzy.txt requirements/python.txt requirements/constraints.txt
 SOURCES := $(shell find src cmake -type f -not -name '*.pyc' -not -path '*/__pycache__/*' 2>/dev/null) \
            $(wildcard config/*.yaml)
@@ -12,13 +18,16 @@ PYTEST_ARGS ?=
 
 .PHONY: setup test demo bench results lint format clean constraints fuzz
 
-setup: $(BUILD_STAMP)
+setup: $(BUILD_STAMP) $(if $(wildcard $(ROS2_VENDOR)),$(ROS2_TOOLS_STAMP))
 
 $(VENV_STAMP): $(REQUIREMENTS) scripts/setup_venv.sh
 	@scripts/setup_venv.sh
 
 $(BUILD_STAMP): $(VENV_STAMP) $(SOURCES) scripts/build.sh
 	@mkdir -p log && scripts/build.sh
+
+$(ROS2_TOOLS_STAMP): $(VENV_STAMP) $(ROS2_TOOLS_SOURCES) scripts/build_ros2_tools.sh cmake/drop_missing_wheel_includes.cmake
+	@scripts/build_ros2_tools.sh $(ROS2_VENDOR)
 
 lint: $(VENV_STAMP)
 	.venv/bin/ruff check src test bench
