@@ -15,6 +15,7 @@ rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/AisReport.msg"
   "srv/GetDensityGrid.srv"
   "srv/PlanPath.srv"
+  "srv/ManageLifecycleNodes.srv"
   DEPENDENCIES std_msgs
 )
 

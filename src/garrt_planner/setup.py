@@ -25,6 +25,7 @@ setup(
             "garrt = garrt_planner.cli:main",
             "density_node = garrt_planner.nodes.density_node:main",
             "planner_node = garrt_planner.nodes.planner_node:main",
+            "lifecycle_manager = garrt_planner.nodes.lifecycle_manager:main",
         ],
     },
 )

@@ -9,7 +9,7 @@ import sys
 
 import pytest
 
-from ros_harness import REPO, NodeProcess, Probe, executable
+from ros_harness import REPO, NodeProcess, Probe, bring_up, executable
 
 # One DDS domain per test run, discovery on this machine only, ROS logs inside the tree. Set at import,
 # before any rclpy context exists in this process or in the node processes it starts.
@@ -40,14 +40,18 @@ def probe(ros_context):
 
 
 @pytest.fixture
-def launch(tmp_path):
-    """launch(package, name, parameters=None, remappings=None) -> a running NodeProcess.
+def launch(tmp_path, probe):
+    """launch(package, name, parameters=None, remappings=None, activate=True) -> a running NodeProcess.
 
-    `package` may also be None with `name` a Python script of the test tree (a test tool node).
+    A managed node (MANAGED_NODES) is configured and activated before it is returned, unless
+    `activate=False`. `package` may also be None with `name` a Python script of the test tree
+    (a test tool node).
     """
+    from garrt_planner.bridge.suite_setup import MANAGED_NODES
+
     started: list[NodeProcess] = []
 
-    def start(package: str | None, name: str, **kwargs) -> NodeProcess:
+    def start(package: str | None, name: str, activate: bool = True, **kwargs) -> NodeProcess:
         if package is None:
             program, name = (
                 [sys.executable, str(REPO / "test" / "integration" / name)],
@@ -57,6 +61,8 @@ def launch(tmp_path):
             program = [str(executable(package, name))]
         process = NodeProcess(program, name, tmp_path, **kwargs)
         started.append(process)
+        if activate and name in MANAGED_NODES:
+            bring_up(probe, process)
         return process
 
     yield start

@@ -1,13 +1,15 @@
 """Real node processes and a probe node for integration tests.
 
 Nodes run as separate processes from install/ (what `ros2 run` runs), each test run in its own
-ROS_DOMAIN_ID with discovery kept on this machine. Readiness is awaited with deadlines, never
-fixed sleeps; teardown leaves no process or shared-memory file behind.
+ROS_DOMAIN_ID with discovery kept on this machine. Managed (lifecycle) nodes are brought up through
+their lifecycle_msgs services, as the lifecycle manager does. Readiness is awaited with deadlines,
+never fixed sleeps; teardown leaves no process or shared-memory file behind.
 """
 
 from __future__ import annotations
 
 import os
+import shutil
 import signal
 import subprocess
 import time
@@ -15,6 +17,7 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
+import pytest
 import rclpy
 import yaml
 from rclpy.executors import SingleThreadedExecutor
@@ -30,6 +33,10 @@ DISCOVERY_TIMEOUT_S = 15.0
 LATCHED = QoSProfile(
     depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL
 )
+
+
+# Configure reads charts and builds density grids: a transition may take a while under load.
+TRANSITION_TIMEOUT_S = 120.0
 
 
 def executable(package: str, name: str) -> Path:
@@ -168,3 +175,48 @@ def set_parameters(probe: Probe, node_name: str, **values: Any) -> list:
         parameters=[Parameter(k, value=v).to_parameter_msg() for k, v in values.items()]
     )
     return probe.call(SetParameters, f"/{node_name}/set_parameters", request).results
+
+
+def lifecycle_state(probe: Probe, node_name: str) -> str:
+    """The node's current lifecycle state label (unconfigured, inactive, active, finalized)."""
+    from lifecycle_msgs.srv import GetState
+
+    return probe.call(GetState, f"/{node_name}/get_state", GetState.Request()).current_state.label
+
+
+def change_state(probe: Probe, node_name: str, transition: str) -> bool:
+    """Ask for a lifecycle transition by label (configure, activate, deactivate, cleanup, shutdown)."""
+    from lifecycle_msgs.msg import Transition
+    from lifecycle_msgs.srv import ChangeState
+
+    request = ChangeState.Request(transition=Transition(label=transition))
+    client = probe.node.create_client(ChangeState, f"/{node_name}/change_state")
+    try:
+        probe.spin_until(client.service_is_ready, DISCOVERY_TIMEOUT_S, f"{node_name}'s change_state")
+        future = client.call_async(request)
+        probe.spin_until(future.done, TRANSITION_TIMEOUT_S, f"{node_name} to {transition}")
+    finally:
+        probe.node.destroy_client(client)
+    return future.result().success
+
+
+def bring_up(probe: Probe, process: NodeProcess) -> None:
+    """Configure and activate a managed node; fails with the node's log when it refuses."""
+    for transition in ("configure", "activate"):
+        if not change_state(probe, process.name, transition):
+            raise RuntimeError(f"{process.name} refused to {transition}:\n{process.output()[-3000:]}")
+
+
+def ros2_command() -> str:
+    """The `ros2` command line; skips the test when it is not built (fails with GARRT_REQUIRE_DATA=1,
+    as CI runs, like the real data)."""
+    path = shutil.which("ros2")
+    if path:
+        return path
+    reason = (
+        "the ros2 command line and launch are not built: make setup builds them from "
+        "../shared/vendor/ros2-jazzy beside the checkout (or $GARRT_ROS2_VENDOR)"
+    )
+    if os.environ.get("GARRT_REQUIRE_DATA") == "1":
+        pytest.fail(reason)
+    pytest.skip(reason)

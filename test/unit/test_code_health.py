@@ -22,6 +22,10 @@ ROS_MODULES = {
     "garrt_msgs",
     "lifecycle_msgs",
     "action_msgs",
+    "std_srvs",
+    "launch",
+    "launch_ros",
+    "ament_index_python",
 }
 
 
@@ -47,12 +51,13 @@ ROS_SIDE = {
         "enc_map_node",
         "area_message",
         "area_markers",
+        "ros_lifecycle",
         "ros_parameters",
         "ros_runtime",
         "ros_status",
     },
     "garrt_ais_sim": {"own_ship_node", "traffic_node", "bag_player_node", "bag_recorder", "sim_messages"},
-    "garrt_planner": {"nodes/*", "bridge/runner"},
+    "garrt_planner": {"nodes/*", "bridge/runner", "bridge/launch_actions"},
 }
 
 

@@ -35,6 +35,7 @@ from garrt_ais_sim.sim_messages import clock_message, own_ship_message, time_mes
 from garrt_ais_sim.track_controller import LosController, Waypoint
 from garrt_ais_sim.vessel_model import ManoeuvringParameters, OwnShipModel, ShipState
 from garrt_enc.local_frame import LocalFrame
+from garrt_enc.navigable_area import DEFAULT_DRAUGHT_M
 from garrt_enc.ros_parameters import ParameterSpec, declare_parameters, parameter_values
 from garrt_enc.ros_runtime import run_node
 from garrt_enc.ros_status import NodeStatus
@@ -54,7 +55,7 @@ PARAMETERS = [
     ParameterSpec("speed_kn", 12.0, "speed through the water, kn (held constant)", minimum=0.0, maximum=50.0),
     ParameterSpec("length_m", 180.0, "length overall, m", minimum=1.0, maximum=500.0),
     ParameterSpec("beam_m", math.nan, "beam, m (NaN: unknown)"),
-    ParameterSpec("draught_m", 9.5, "draught, m", minimum=0.0, maximum=30.0),
+    ParameterSpec("draught_m", DEFAULT_DRAUGHT_M, "draught, m", minimum=0.0, maximum=30.0),
     ParameterSpec("turning_radius_m", 500.0, "minimum turning radius at full rudder, m", minimum=1.0),
     ParameterSpec(
         "nomoto_time_constant_s", 20.0, "Nomoto T, s (0: turn-rate-limited kinematics)", minimum=0.0

@@ -10,6 +10,7 @@ from geometry_msgs.msg import Point
 from std_msgs.msg import ColorRGBA
 from visualization_msgs.msg import Marker, MarkerArray
 
+from garrt_enc.local_frame import MAP_FRAME_ID
 from garrt_enc.navigable_area import NavigableArea
 from garrt_enc.triangulation import polygons_of
 
@@ -21,7 +22,7 @@ def _points(xy: np.ndarray) -> list[Point]:
     return [Point(x=float(x), y=float(y), z=0.0) for x, y in xy]
 
 
-def area_markers(area: NavigableArea, stamp) -> MarkerArray:
+def area_markers(area: NavigableArea, stamp, frame_id: str = MAP_FRAME_ID) -> MarkerArray:
     surface = Marker(ns="navigable_area", id=0, type=Marker.TRIANGLE_LIST, action=Marker.ADD, color=WATER)
     surface.scale.x = surface.scale.y = surface.scale.z = 1.0
     surface.points = _points(area.vertices[area.triangles.ravel()])
@@ -34,7 +35,7 @@ def area_markers(area: NavigableArea, stamp) -> MarkerArray:
     boundary.scale.x = 5.0  # line width, m
     boundary.points = _points(np.vstack(edges) if edges else np.zeros((0, 2)))
     for marker in (surface, boundary):
-        marker.header.frame_id = "map"
+        marker.header.frame_id = frame_id
         marker.header.stamp = stamp
         marker.pose.orientation.w = 1.0
     return MarkerArray(markers=[surface, boundary])

@@ -7,7 +7,7 @@ import math
 import numpy as np
 import shapely
 
-from garrt_enc.local_frame import LocalFrame
+from garrt_enc.local_frame import MAP_FRAME_ID, LocalFrame
 from garrt_enc.navigable_area import NavigableArea
 from garrt_enc.triangulation import polygons_of
 from garrt_msgs.msg import NavigableArea as NavigableAreaMsg
@@ -15,9 +15,9 @@ from garrt_msgs.msg import NavigableArea as NavigableAreaMsg
 MAX_COORDINATE_M = 1.0e7  # a local tangent frame means nothing this far out: such an area is garbage
 
 
-def to_message(area: NavigableArea, stamp=None) -> NavigableAreaMsg:
+def to_message(area: NavigableArea, stamp=None, frame_id: str = MAP_FRAME_ID) -> NavigableAreaMsg:
     msg = NavigableAreaMsg()
-    msg.header.frame_id = "map"
+    msg.header.frame_id = frame_id
     if stamp is not None:
         msg.header.stamp = stamp
     msg.origin_latitude = float(area.frame.origin_lat)

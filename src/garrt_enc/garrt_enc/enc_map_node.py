@@ -1,9 +1,12 @@
-"""enc_map_node: publishes the navigable area for the configured charts, draught and geofilter.
+"""enc_map_node: a managed node publishing the navigable area for the configured charts and draught.
 
-The area goes out on `navigable_area` with transient-local QoS, so a late subscriber still gets it
-(as with Nav2's map_server), with RViz markers on `navigable_area/markers`. Setting the draught,
-clearance, geofilter, simplification or charts at run time rebuilds and republishes. Bad input is
-reported on /diagnostics and in the log; the node stays up and keeps the last good area.
+Lifecycle (garrt_enc.ros_lifecycle): configure checks the parameters, reads the charts and builds the
+area (a missing or corrupt chart, a geofilter off the chart or no water deep enough fails configure
+with the reason on /diagnostics); activate publishes it on `navigable_area` with transient-local QoS,
+so a late subscriber still gets it (as Nav2's map_server does), with RViz markers on
+`navigable_area/markers`. Setting the draught, clearance, geofilter, simplification, origin or charts
+at run time rebuilds and republishes; a rebuild that fails keeps the last good area. `frame_id` is
+read-only.
 """
 
 from __future__ import annotations
@@ -12,8 +15,6 @@ import math
 import sys
 import time
 
-from rclpy.callback_groups import MutuallyExclusiveCallbackGroup
-from rclpy.node import Node
 from rclpy.parameter import Parameter
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from visualization_msgs.msg import MarkerArray
@@ -22,9 +23,11 @@ from garrt_enc.area_builder import build_navigable_area
 from garrt_enc.area_markers import area_markers
 from garrt_enc.area_message import to_message
 from garrt_enc.chart_reader import read_charts
-from garrt_enc.ros_parameters import ParameterSpec, declare_parameters, parameter_values
+from garrt_enc.local_frame import MAP_FRAME_ID
+from garrt_enc.navigable_area import DEFAULT_CLEARANCE_M, DEFAULT_DRAUGHT_M
+from garrt_enc.ros_lifecycle import ManagedNode
+from garrt_enc.ros_parameters import ParameterSpec
 from garrt_enc.ros_runtime import run_node
-from garrt_enc.ros_status import NodeStatus
 from garrt_msgs.msg import NavigableArea as NavigableAreaMsg
 
 LATCHED = QoSProfile(
@@ -39,10 +42,10 @@ PARAMETERS = [
         array_type=Parameter.Type.STRING_ARRAY,
     ),
     ParameterSpec("synthetic", False, "use the embedded synthetic strait instead of chart_paths"),
-    ParameterSpec("draught_m", 5.0, "own ship's draught, m", minimum=0.0, maximum=30.0),
+    ParameterSpec("draught_m", DEFAULT_DRAUGHT_M, "own ship's draught, m", minimum=0.0, maximum=30.0),
     ParameterSpec(
         "clearance_m",
-        0.5,
+        DEFAULT_CLEARANCE_M,
         "under-keel clearance, m: navigable where DRVAL1 >= draught + clearance",
         minimum=0.0,
         maximum=30.0,
@@ -51,7 +54,10 @@ PARAMETERS = [
         "geofilter",
         [],
         "crop box [lon_min, lat_min, lon_max, lat_max] in degrees; empty: whole chart",
+        minimum=-180.0,
+        maximum=180.0,
         array_type=Parameter.Type.DOUBLE_ARRAY,
+        sizes=(0, 4),
     ),
     ParameterSpec(
         "simplify_m", 10.0, "simplification tolerance, m (never adds water)", minimum=0.0, maximum=1000.0
@@ -63,58 +69,51 @@ PARAMETERS = [
         minimum=0.0,
         maximum=5000.0,
     ),
-    ParameterSpec("origin_lat", math.nan, "latitude of the map-frame origin, deg; NaN: centre of the area"),
-    ParameterSpec("origin_lon", math.nan, "longitude of the map-frame origin, deg; NaN: centre of the area"),
+    ParameterSpec(
+        "origin_lat",
+        math.nan,
+        "latitude of the map-frame origin, deg; NaN: centre of the area",
+        minimum=-90.0,
+        maximum=90.0,
+    ),
+    ParameterSpec(
+        "origin_lon",
+        math.nan,
+        "longitude of the map-frame origin, deg; NaN: centre of the area",
+        minimum=-180.0,
+        maximum=180.0,
+    ),
+    ParameterSpec("frame_id", MAP_FRAME_ID, "frame_id of the area and its markers", read_only=True),
 ]
 
 
-class EncMapNode(Node):
+class EncMapNode(ManagedNode):
+    PARAMETERS = PARAMETERS
+
     def __init__(self) -> None:
-        super().__init__("enc_map_node")
-        declare_parameters(self, PARAMETERS)
-        self._area_publisher = self.create_publisher(NavigableAreaMsg, "navigable_area", LATCHED)
-        self._marker_publisher = self.create_publisher(MarkerArray, "navigable_area/markers", LATCHED)
-        self._status = NodeStatus(self, "enc_map_node: navigable area")
+        super().__init__("enc_map_node", "enc_map_node: navigable area")
         self._chart_key: tuple[str, ...] | None = None
         self._chart = None
-        self._rebuild_requested = True
-        self.add_post_set_parameters_callback(self._on_parameters_set)
-        # Its own callback group: parameter services stay responsive while an area is being built.
-        self.create_timer(0.1, self._rebuild_if_requested, callback_group=MutuallyExclusiveCallbackGroup())
+        self._area = None
 
-    def _on_parameters_set(self, params: list[Parameter]) -> None:
-        if any(p.name in {spec.name for spec in PARAMETERS} for p in params):
-            self._rebuild_requested = True
+    def create_interfaces(self) -> None:
+        self._area_publisher = self.create_lifecycle_publisher(NavigableAreaMsg, "navigable_area", LATCHED)
+        self._marker_publisher = self.create_lifecycle_publisher(
+            MarkerArray, "navigable_area/markers", LATCHED
+        )
 
-    def _rebuild_if_requested(self) -> None:
-        if not self._rebuild_requested:
-            return
-        self._rebuild_requested = False
-        values = parameter_values(self, PARAMETERS)
-        try:
-            self._publish_area(values)
-        except (ValueError, OSError) as error:  # InputError is a ValueError
-            self._status.error(f"no navigable area: {error}")
+    def destroy_interfaces(self) -> None:
+        self.destroy_lifecycle_publisher(self._area_publisher)
+        self.destroy_lifecycle_publisher(self._marker_publisher)
 
-    def _chart_paths(self, values: dict) -> list[str]:
-        if values["synthetic"]:
-            from garrt_enc.synthetic_chart import default_chart_path
+    def free(self) -> None:
+        self._chart = self._chart_key = self._area = None
 
-            return [str(default_chart_path())]
-        if not values["chart_paths"]:
-            raise ValueError("no chart: set chart_paths or synthetic:=true")
-        return list(values["chart_paths"])
-
-    def _publish_area(self, values: dict) -> None:
+    def load(self, values: dict) -> tuple[str, dict[str, object]]:
         start = time.monotonic()
         paths = self._chart_paths(values)
         if tuple(paths) != self._chart_key:  # reading is the slow part: only when the charts change
             self._chart, self._chart_key = read_charts(paths), tuple(paths)
-        geofilter = values["geofilter"]
-        if geofilter and len(geofilter) != 4:
-            raise ValueError(
-                f"geofilter needs 4 values [lon_min, lat_min, lon_max, lat_max], got {list(geofilter)}"
-            )
         origin = None
         if math.isfinite(values["origin_lat"]) and math.isfinite(values["origin_lon"]):
             origin = (values["origin_lat"], values["origin_lon"])
@@ -122,21 +121,38 @@ class EncMapNode(Node):
             self._chart,
             draught_m=values["draught_m"],
             clearance_m=values["clearance_m"],
-            geofilter=tuple(geofilter) if geofilter else None,
+            geofilter=tuple(values["geofilter"]) or None,
             simplify_m=values["simplify_m"],
             hazard_buffer_m=values["hazard_buffer_m"],
             origin=origin,
         )
-        stamp = self.get_clock().now().to_msg()
-        self._area_publisher.publish(to_message(area, stamp))
-        self._marker_publisher.publish(area_markers(area, stamp))
-        self._status.ok(
+        self._area = area
+        message = (
             f"navigable area for draught {area.draught_m:g} m + clearance {area.clearance_m:g} m: "
-            f"{area.area_m2 / 1e6:.2f} km2, {len(area.triangles)} triangles",
-            seconds=f"{time.monotonic() - start:.3f}",
-            origin=f"{area.frame.origin_lat:.6f}, {area.frame.origin_lon:.6f}",
-            **{f"{stage}_s": f"{t:.3f}" for stage, t in stats.timings_s.items()},
+            f"{area.area_m2 / 1e6:.2f} km2, {len(area.triangles)} triangles"
         )
+        details = {
+            "seconds": f"{time.monotonic() - start:.3f}",
+            "origin": f"{area.frame.origin_lat:.6f}, {area.frame.origin_lon:.6f}",
+            **{f"{stage}_s": f"{t:.3f}" for stage, t in stats.timings_s.items()},
+        }
+        return message, details
+
+    def publish(self) -> None:
+        stamp = self.get_clock().now().to_msg()
+        frame_id = self.values()["frame_id"]
+        self._area_publisher.publish(to_message(self._area, stamp, frame_id))
+        self._marker_publisher.publish(area_markers(self._area, stamp, frame_id))
+
+    @staticmethod
+    def _chart_paths(values: dict) -> list[str]:
+        if values["synthetic"]:
+            from garrt_enc.synthetic_chart import default_chart_path
+
+            return [str(default_chart_path())]
+        if not values["chart_paths"]:
+            raise ValueError("no chart: set chart_paths or synthetic:=true")
+        return list(values["chart_paths"])
 
 
 def main(args: list[str] | None = None) -> int:

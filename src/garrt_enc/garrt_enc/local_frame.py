@@ -13,6 +13,8 @@ import numpy as np
 from pyproj import Transformer
 from shapely.geometry.base import BaseGeometry
 
+MAP_FRAME_ID = "map"  # the frame_id this frame goes by in ROS messages, unless a node is told otherwise
+
 
 @dataclass(frozen=True)
 class LocalFrame:

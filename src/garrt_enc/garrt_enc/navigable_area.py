@@ -15,6 +15,11 @@ from garrt_enc.local_frame import LocalFrame
 from garrt_enc.sampling import RejectionSampler, TriangulationSampler
 from garrt_enc.triangulation import triangulate
 
+# The own ship's draught every node of the suite assumes until told (enc_map_node, planner_node,
+# own_ship_node): nodes started with their defaults agree on it.
+DEFAULT_DRAUGHT_M = 9.5
+DEFAULT_CLEARANCE_M = 0.5  # under-keel clearance of enc_map_node and the scenario files
+
 
 @dataclass
 class NavigableArea:

@@ -7,9 +7,11 @@ set"); turning SIGTERM into KeyboardInterrupt and spinning in short `spin_once` 
 from __future__ import annotations
 
 import signal
+import sys
 from collections.abc import Callable
 
 import rclpy
+from rclpy.exceptions import ParameterException
 from rclpy.executors import Executor, MultiThreadedExecutor
 from rclpy.node import Node
 from rclpy.signals import SignalHandlerOptions
@@ -22,11 +24,15 @@ def _raise_keyboard_interrupt(signum, frame) -> None:
 def run_node(
     make_node: Callable[[], Node], args: list[str] | None = None, executor: Executor | None = None
 ) -> int:
-    """Create the node, spin it until interrupted, then destroy it and shut rclpy down."""
+    """Create the node, spin it until interrupted, then destroy it and shut rclpy down.
+
+    A parameter given at start-up with the wrong type or out of its range ends the process with
+    exit code 2 and a one-line reason."""
     rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.SIGINT)
     signal.signal(signal.SIGTERM, _raise_keyboard_interrupt)
     executor = executor or MultiThreadedExecutor(num_threads=2)
     node = None
+    code = 0
     try:
         node = make_node()
         executor.add_node(node)
@@ -34,6 +40,9 @@ def run_node(
             executor.spin_once(timeout_sec=0.2)
     except KeyboardInterrupt:
         pass
+    except ParameterException as error:
+        print(f"error: {error}", file=sys.stderr, flush=True)
+        code = 2
     finally:
         signal.signal(signal.SIGTERM, signal.SIG_DFL)
         executor.shutdown(timeout_sec=1.0)
@@ -41,4 +50,4 @@ def run_node(
             node.destroy_node()
         if rclpy.ok():
             rclpy.shutdown()
-    return 0
+    return code

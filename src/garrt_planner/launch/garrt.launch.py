@@ -1,7 +1,10 @@
-"""The GARRT node suite: the chart, the density grids and the planner, each with its parameter file
-from config/ (installed to share/garrt_planner/config).
+"""The GARRT node suite: enc_map_node, density_node and planner_node with the lifecycle manager that
+brings the managed ones up, parameters from config/garrt.yaml (installed to share/garrt_planner/config).
 
-    ros2 launch garrt_planner garrt.launch.py [use_sim_time:=true]
+    ros2 launch garrt_planner garrt.launch.py [params_file:=my.yaml] [draught_m:=8.0] [use_sim_time:=true]
+
+`draught_m` is the own ship's draught for the chart (enc_map_node draught_m) and the planner
+(planner_node own_draught_m) alike.
 """
 
 import os
@@ -10,38 +13,30 @@ from ament_index_python.packages import get_package_share_directory
 from launch import LaunchDescription
 from launch.actions import DeclareLaunchArgument
 from launch.substitutions import LaunchConfiguration
-from launch_ros.actions import Node
+from launch_ros.parameter_descriptions import ParameterValue
 
-
-def config(name: str) -> str:
-    return os.path.join(get_package_share_directory("garrt_planner"), "config", name)
+from garrt_enc.navigable_area import DEFAULT_DRAUGHT_M
+from garrt_planner.bridge.launch_actions import suite_actions
+from garrt_planner.bridge.suite_setup import NodeLaunch, lifecycle_manager
 
 
 def generate_launch_description() -> LaunchDescription:
-    sim_time = {"use_sim_time": LaunchConfiguration("use_sim_time")}
+    config = os.path.join(get_package_share_directory("garrt_planner"), "config", "garrt.yaml")
+    draught = ParameterValue(LaunchConfiguration("draught_m"), value_type=float)
+    sim_time = ParameterValue(LaunchConfiguration("use_sim_time"), value_type=bool)
+    nodes = [
+        NodeLaunch("garrt_enc", "enc_map_node", {"draught_m": draught}),
+        NodeLaunch("garrt_planner", "density_node", {}),
+        NodeLaunch("garrt_planner", "planner_node", {"own_draught_m": draught, "use_sim_time": sim_time}),
+    ]
+    nodes.append(lifecycle_manager(nodes))
     return LaunchDescription(
         [
+            DeclareLaunchArgument("params_file", default_value=config, description="the suite's parameters"),
+            DeclareLaunchArgument(
+                "draught_m", default_value=str(DEFAULT_DRAUGHT_M), description="own ship's draught, m"
+            ),
             DeclareLaunchArgument("use_sim_time", default_value="false", description="follow /clock"),
-            Node(
-                package="garrt_enc",
-                executable="enc_map_node",
-                name="enc_map_node",
-                parameters=[config("enc_map_node.yaml")],
-                output="screen",
-            ),
-            Node(
-                package="garrt_planner",
-                executable="density_node",
-                name="density_node",
-                parameters=[config("density_node.yaml")],
-                output="screen",
-            ),
-            Node(
-                package="garrt_planner",
-                executable="planner_node",
-                name="planner_node",
-                parameters=[config("planner_node.yaml"), sim_time],
-                output="screen",
-            ),
+            *suite_actions(nodes, parameter_files=[LaunchConfiguration("params_file")]),
         ]
     )

@@ -1,47 +1,58 @@
-"""The simulated bridge: the node suite of garrt.launch.py on simulated time, the traffic and the own
-ship, which publishes /clock at `clock_rate` x real time (config/own_ship_node.yaml).
+"""The simulated bridge: the node suite for a scenario on simulated time, its traffic and the own
+ship, which publishes /clock at `clock_rate` x real time. The parameters come from the scenario
+(garrt_planner.bridge.suite_setup, as `garrt sim` uses them); the traffic and the own ship start once
+the managed nodes are active.
 
-    ros2 launch garrt_planner sim.launch.py [clock_rate:=10.0]
+    ros2 launch garrt_planner sim.launch.py [scenario:=config/demo.yaml] [clock_rate:=10.0]
+        [output_dir:=DIR] [start_time_s:=S]
 
-`garrt sim SCENARIO.yaml` runs the same suite from a scenario file without ros2 launch and writes
-a report.
+`output_dir` receives generated historical AIS and the density cache (default
+$ROS_HOME/garrt/<scenario name>, ROS_HOME defaulting to ~/.ros). `garrt sim SCENARIO.yaml` runs this
+launch description and writes a report.
 """
 
+import math
 import os
+import time
+from pathlib import Path
 
 from ament_index_python.packages import get_package_share_directory
 from launch import LaunchDescription
-from launch.actions import DeclareLaunchArgument, IncludeLaunchDescription
-from launch.launch_description_sources import PythonLaunchDescriptionSource
+from launch.actions import DeclareLaunchArgument, OpaqueFunction
 from launch.substitutions import LaunchConfiguration
-from launch_ros.actions import Node
+
+from garrt_planner.bridge.launch_actions import suite_actions
+from garrt_planner.bridge.suite_setup import sim_setup, write_generated_history
+from garrt_planner.planning.scenario import load_scenario
 
 
-def config(name: str) -> str:
-    return os.path.join(get_package_share_directory("garrt_planner"), "config", name)
+def _suite(context) -> list:
+    def argument(name: str) -> str:
+        return LaunchConfiguration(name).perform(context)
+
+    scenario = load_scenario(Path(argument("scenario")))
+    ros_home = Path(os.environ.get("ROS_HOME", Path.home() / ".ros"))
+    output_dir = Path(argument("output_dir") or ros_home / "garrt" / scenario.name)
+    start_s = float(argument("start_time_s") or math.floor(time.time()))
+    setup, chart = sim_setup(
+        scenario, rate=float(argument("clock_rate")), start_s=start_s, output_dir=output_dir
+    )
+    write_generated_history(setup, chart)
+    return suite_actions(setup.infrastructure, setup.simulators)
 
 
 def generate_launch_description() -> LaunchDescription:
-    suite = os.path.join(get_package_share_directory("garrt_planner"), "launch", "garrt.launch.py")
+    demo = os.path.join(get_package_share_directory("garrt_planner"), "config", "demo.yaml")
     return LaunchDescription(
         [
+            DeclareLaunchArgument("scenario", default_value=demo, description="scenario YAML"),
             DeclareLaunchArgument("clock_rate", default_value="1.0", description="simulated s per wall s"),
-            IncludeLaunchDescription(
-                PythonLaunchDescriptionSource(suite), launch_arguments={"use_sim_time": "true"}.items()
+            DeclareLaunchArgument(
+                "output_dir", default_value="", description="generated history and density cache"
             ),
-            Node(
-                package="garrt_ais_sim",
-                executable="traffic_node",
-                name="traffic_node",
-                parameters=[config("traffic_node.yaml"), {"use_sim_time": True}],
-                output="screen",
+            DeclareLaunchArgument(
+                "start_time_s", default_value="", description="simulated POSIX time of scenario time 0"
             ),
-            Node(
-                package="garrt_ais_sim",
-                executable="own_ship_node",
-                name="own_ship_node",
-                parameters=[config("own_ship_node.yaml"), {"clock_rate": LaunchConfiguration("clock_rate")}],
-                output="screen",
-            ),
+            OpaqueFunction(function=_suite),
         ]
     )

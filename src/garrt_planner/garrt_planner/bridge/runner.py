@@ -1,27 +1,27 @@
-"""Running the simulated bridge: the node suite as processes, a recorder node, a clean stop.
+"""Running the simulated bridge: launch/sim.launch.py for the scenario, a recorder node, a clean stop.
 
-The chart, density and planner nodes start first; once the navigable area (and the density grid,
-when there is one) is out and the planner listens, traffic_node and then own_ship_node start, and
-the simulated clock runs. A recorder node in this process keeps the own track, the targets, every
-plan and the nodes' statuses until the own ship reaches the goal or the duration has passed; then
-every process gets SIGINT (SIGTERM, SIGKILL after deadlines). Executables are found under
-AMENT_PREFIX_PATH as `ros2 run` finds them: <prefix>/lib/<package>/<executable>.
+The launch description is the one `ros2 launch garrt_planner sim.launch.py` runs: its lifecycle
+manager brings up the chart and the density nodes, then the traffic and the own ship start and the
+simulated clock runs. launch runs in the main thread; a recorder node, spun on a thread of its own,
+keeps the own track, the targets, every plan and the nodes' statuses until the own ship reaches the
+goal or the duration has passed. Then the launch is shut down: SIGINT to every node, SIGTERM and
+SIGKILL after launch's deadlines. The nodes' output goes to the launch log in run/logs.
 """
 
 from __future__ import annotations
 
+import logging
 import os
 import shutil
-import signal
 import subprocess
 import sys
+import threading
 import time
 from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
 import rclpy
-import yaml
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
@@ -30,10 +30,11 @@ from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPo
 from rclpy.signals import SignalHandlerOptions
 
 from garrt_enc.area_message import from_message as area_from_message
+from garrt_enc.errors import InputError
 from garrt_msgs.msg import DensityGrid as DensityGridMsg
 from garrt_msgs.msg import NavigableArea, VesselState, VesselStateArray, WaypointSequence
 from garrt_planner.bridge.record import PlanRecord, SimRecord
-from garrt_planner.bridge.suite_setup import NodeLaunch, SimSetup
+from garrt_planner.bridge.suite_setup import LIFECYCLE_MANAGER, SimSetup
 from garrt_planner.encounter.colregs import Encounter
 from garrt_planner.nodes.density_message import from_message as grid_from_message
 from garrt_planner.planning.planner import Status
@@ -50,32 +51,26 @@ LATCHED_GRIDS = QoSProfile(
 CHART_TIMEOUT_S = 180.0  # wall time for the navigable area of a large chart
 DENSITY_TIMEOUT_S = 300.0
 DISCOVERY_TIMEOUT_S = 30.0  # discovery between processes sometimes takes 2-3 s; allow for load
-STOP_TIMEOUT_S = 10.0
 SPIN_BURST = 100  # callbacks taken after each wait for work
 PROGRESS_PERIOD_S = 5.0  # wall seconds between progress lines
 WALL_MARGIN = 2.0  # the run is abandoned after WALL_MARGIN x duration / rate + start-up of wall time
 DOMAIN_RANGE = (201, 232)  # ROS_DOMAIN_ID picked when none is set (tests use 1-200)
 LEVEL_NAMES = {DiagnosticStatus.OK: "OK", DiagnosticStatus.WARN: "WARN", DiagnosticStatus.ERROR: "ERROR",
                DiagnosticStatus.STALE: "STALE"}  # fmt: skip
+NEEDS_LAUNCH = (
+    "garrt sim runs launch/sim.launch.py and needs ROS 2 launch (launch, launch_ros): on a ROS 2 Jazzy "
+    "install source /opt/ros/jazzy/setup.bash; from a checkout, `make setup` builds them when "
+    "../shared/vendor/ros2-jazzy is beside it (or $GARRT_ROS2_VENDOR names it)"
+)
 
 
 def progress(message: str) -> None:
     print(f"garrt sim: {message}", file=sys.stderr, flush=True)
 
 
-def find_executable(package: str, executable: str) -> Path:
-    for prefix in os.environ.get("AMENT_PREFIX_PATH", "").split(os.pathsep):
-        path = Path(prefix) / "lib" / package / executable
-        if prefix and path.is_file():
-            return path
-    raise FileNotFoundError(
-        f"{package}/{executable} not found under AMENT_PREFIX_PATH: build the workspace (`make setup`) "
-        "and source scripts/env.sh, or run ./garrt"
-    )
-
-
 def ros_environment(run_dir: Path) -> None:
-    """This process's and the nodes' ROS environment: own domain unless set, discovery on this host."""
+    """This process's and the nodes' ROS environment: own domain unless set, discovery on this host,
+    the nodes' output into the launch log rather than the terminal."""
     if "ROS_DOMAIN_ID" not in os.environ:
         low, high = DOMAIN_RANGE
         os.environ["ROS_DOMAIN_ID"] = str(low + os.getpid() % (high - low + 1))
@@ -83,58 +78,63 @@ def ros_environment(run_dir: Path) -> None:
         os.environ.get("ROS_AUTOMATIC_DISCOVERY_RANGE") or "LOCALHOST"
     )
     os.environ["ROS_LOG_DIR"] = str(run_dir / "logs" / "ros")
+    os.environ["OVERRIDE_LAUNCH_PROCESS_OUTPUT"] = "own_log"  # each node's stdout and stderr to its log file
 
 
-class NodeProcess:
-    """One node executable as a child process in its own session, with its parameter file and log."""
+class SuiteLaunch:
+    """sim.launch.py for the setup in a LaunchService, with every node's exit code as it ends."""
 
-    def __init__(self, launch: NodeLaunch, run_dir: Path) -> None:
-        self.name = launch.executable
-        params = run_dir / "params" / f"{self.name}.yaml"
-        params.parent.mkdir(parents=True, exist_ok=True)
-        params.write_text(yaml.safe_dump({"/**": {"ros__parameters": launch.parameters}}, sort_keys=False))
-        self.log_path = run_dir / "logs" / f"{self.name}.log"
-        self.log_path.parent.mkdir(parents=True, exist_ok=True)
-        command = [
-            str(find_executable(launch.package, launch.executable)),
-            "--ros-args",
-            "--params-file",
-            str(params),
-        ]
-        with open(self.log_path, "wb") as log:
-            self.process = subprocess.Popen(
-                command, stdout=log, stderr=subprocess.STDOUT, start_new_session=True
+    def __init__(self, setup: SimSetup, run_dir: Path) -> None:
+        try:
+            import launch
+            from ament_index_python.packages import PackageNotFoundError, get_package_share_directory
+            from launch.actions import IncludeLaunchDescription, RegisterEventHandler
+            from launch.event_handlers import OnProcessExit
+            from launch.launch_description_sources import PythonLaunchDescriptionSource
+        except ImportError as error:
+            raise InputError(f"{NEEDS_LAUNCH} ({error})") from error
+        try:
+            share = Path(get_package_share_directory("garrt_planner"))
+        except PackageNotFoundError as error:
+            raise InputError("garrt_planner is not installed: build the workspace (`make setup`)") from error
+        self.log_dir = run_dir / "logs"
+        self.log_dir.mkdir(parents=True, exist_ok=True)
+        launch.logging.launch_config.log_dir = str(self.log_dir)
+        launch.logging.launch_config.level = logging.WARNING  # garrt sim prints its own progress
+        self.exit_codes: dict[str, int] = {}
+        self._stopping = False
+        arguments = {
+            "scenario": str(setup.scenario.path.resolve()),
+            "clock_rate": repr(setup.rate),
+            "start_time_s": repr(setup.start_s),
+            "output_dir": str(setup.output_dir.resolve()),
+        }
+        self.service = launch.LaunchService(noninteractive=True)
+        self.service.include_launch_description(
+            launch.LaunchDescription(
+                [
+                    RegisterEventHandler(OnProcessExit(on_exit=self._on_exit)),
+                    IncludeLaunchDescription(
+                        PythonLaunchDescriptionSource(str(share / "launch" / "sim.launch.py")),
+                        launch_arguments=arguments.items(),
+                    ),
+                ]
             )
+        )
 
-    @property
-    def alive(self) -> bool:
-        return self.process.poll() is None
+    def _on_exit(self, event, context) -> None:
+        name = getattr(event.action, "node_name", None) or event.action.name  # "<namespace>/<name>"
+        self.exit_codes[name.rsplit("/", 1)[-1]] = event.returncode
 
-    def log_tail(self, lines: int = 8) -> str:
-        return "\n".join(self.log_path.read_text(errors="replace").splitlines()[-lines:])
+    def check(self) -> None:
+        """Raise when a node ended before the run was stopped."""
+        if self.exit_codes and not self._stopping:
+            name, code = next(iter(self.exit_codes.items()))
+            raise RuntimeError(f"{name} exited with code {code}; its output is in {self.log_dir}")
 
-    def signal(self, sig: int) -> None:
-        if self.alive:
-            os.killpg(self.process.pid, sig)
-
-
-def stop_all(processes: list[NodeProcess]) -> tuple[dict[str, int], bool]:
-    """SIGINT, then SIGTERM, then SIGKILL, each with a deadline; exit codes and whether any was killed."""
-    killed = False
-    for sig in (signal.SIGINT, signal.SIGTERM, signal.SIGKILL):
-        running = [p for p in processes if p.alive]
-        if not running:
-            break
-        killed = killed or sig == signal.SIGKILL
-        for process in reversed(running):
-            process.signal(sig)
-        deadline = time.monotonic() + STOP_TIMEOUT_S
-        for process in running:
-            try:
-                process.process.wait(timeout=max(0.1, deadline - time.monotonic()))
-            except subprocess.TimeoutExpired:
-                pass
-    return {p.name: p.process.returncode for p in processes}, killed
+    def stop(self) -> None:
+        self._stopping = True
+        self.service.shutdown()
 
 
 class Recorder:
@@ -214,12 +214,10 @@ class Recorder:
         for _ in range(SPIN_BURST):
             self.executor.spin_once(timeout_sec=0.0)
 
-    def spin_until(
-        self, done: Callable[[], bool], timeout_s: float, what: str, processes: list[NodeProcess]
-    ) -> None:
+    def spin_until(self, done: Callable[[], bool], timeout_s: float, what: str, launch: SuiteLaunch) -> None:
         deadline = time.monotonic() + timeout_s
         while not done():
-            _check_alive(processes)
+            launch.check()
             if time.monotonic() > deadline:
                 raise RuntimeError(f"timed out after {timeout_s:.0f} s waiting for {what}")
             self.spin()
@@ -229,51 +227,32 @@ class Recorder:
         self.node.destroy_node()
 
 
-def _raise_keyboard_interrupt(signum, frame) -> None:
-    raise KeyboardInterrupt
-
-
 def _seconds(stamp) -> float:
     return stamp.sec + 1e-9 * stamp.nanosec
 
 
-def _check_alive(processes: list[NodeProcess]) -> None:
-    for process in processes:
-        if not process.alive:
-            raise RuntimeError(
-                f"{process.name} exited with code {process.process.returncode}; its log "
-                f"({process.log_path}) ends:\n{process.log_tail()}"
-            )
-
-
 def run_simulation(setup: SimSetup, run_dir: Path) -> SimRecord:
-    """Start the suite, run the encounter, stop everything; what was recorded."""
+    """Launch the suite, run the encounter, stop everything; what was recorded. Ctrl-C stops the run
+    as launch does (the nodes are stopped) and the report is still written."""
     ros_environment(run_dir)
+    suite = SuiteLaunch(setup, run_dir)
     context = rclpy.Context()
-    # Ctrl-C and SIGTERM end the run as KeyboardInterrupt: the nodes are still stopped, the report written.
     rclpy.init(context=context, signal_handler_options=SignalHandlerOptions.NO)
-    previous_sigterm = signal.signal(signal.SIGTERM, _raise_keyboard_interrupt)
     recorder = Recorder(context, setup.scenario.own_ship.draught_m)
-    processes: list[NodeProcess] = []
     wall_start = time.monotonic()
-    reason = "not started"
-    try:
-        reason = _run(setup, run_dir, recorder, processes)
-    except RuntimeError as error:
-        reason = f"failed: {error}"
-        progress(reason)
-    except KeyboardInterrupt:
-        reason = "interrupted"
-        progress(reason)
-    finally:
-        progress("stopping the nodes")
-        exit_codes, killed = stop_all(processes)
-        recorder.destroy()
-        rclpy.shutdown(context=context)
-        signal.signal(signal.SIGTERM, previous_sigterm)
-        fastdds = shutil.which("fastdds")
-        if killed and fastdds:  # killed processes leave fastrtps_* segments in /dev/shm
-            subprocess.run([fastdds, "shm", "clean"], capture_output=True, timeout=30, check=False)
+    outcome: list[str] = []
+    watcher = threading.Thread(target=_watch, args=(setup, recorder, suite, outcome), name="recorder")
+    progress(f"launching sim.launch.py (ROS_DOMAIN_ID {os.environ['ROS_DOMAIN_ID']})")
+    watcher.start()
+    suite.service.run()  # until the watcher stops it, or Ctrl-C
+    suite.stop()
+    watcher.join()
+    reason = outcome[0] if outcome else "interrupted"
+    recorder.destroy()
+    rclpy.shutdown(context=context)
+    fastdds = shutil.which("fastdds")
+    if fastdds and -9 in suite.exit_codes.values():  # killed processes leave fastrtps_* segments in /dev/shm
+        subprocess.run([fastdds, "shm", "clean"], capture_output=True, timeout=30, check=False)
     return SimRecord(
         own=np.array(recorder.own, float).reshape(-1, 5),
         targets={m: np.array(rows, float) for m, rows in recorder.targets.items()},
@@ -283,60 +262,66 @@ def run_simulation(setup: SimSetup, run_dir: Path) -> SimRecord:
         density=recorder.density,
         stop_reason=reason,
         wall_s=time.monotonic() - wall_start,
-        exit_codes=exit_codes,
+        exit_codes=suite.exit_codes,
         domain_id=int(os.environ["ROS_DOMAIN_ID"]),
     )
 
 
-def _run(setup: SimSetup, run_dir: Path, recorder: Recorder, processes: list[NodeProcess]) -> str:
+def _watch(setup: SimSetup, recorder: Recorder, suite: SuiteLaunch, outcome: list[str]) -> None:
+    """Follow the run until it is over, then stop the launch; the reason the run ended into `outcome`."""
+    try:
+        outcome.append(_run(setup, recorder, suite))
+    except RuntimeError as error:
+        outcome.append(f"failed: {error}")
+        progress(outcome[-1])
+    except Exception as error:  # the recorder thread must always stop the launch
+        outcome.append(f"failed: {error!r}")
+        progress(outcome[-1])
+    finally:
+        if not outcome:
+            outcome.append("interrupted")
+        progress("stopping the nodes")
+        suite.stop()
+
+
+def _run(setup: SimSetup, recorder: Recorder, suite: SuiteLaunch) -> str:
     node = recorder.node
-    for launch in setup.infrastructure:
-        processes.append(NodeProcess(launch, run_dir))
-    progress(f"started {', '.join(p.name for p in processes)} (ROS_DOMAIN_ID {os.environ['ROS_DOMAIN_ID']})")
 
     def chart_ready() -> bool:
-        error = recorder.error_of("enc_map_node")
-        if error:
-            raise RuntimeError(f"enc_map_node: {error}")
+        for name in ("enc_map_node", LIFECYCLE_MANAGER):
+            error = recorder.error_of(name)
+            if error:
+                raise RuntimeError(f"{name}: {error}")
         return recorder.area is not None
 
-    recorder.spin_until(chart_ready, CHART_TIMEOUT_S, "the navigable area", processes)
+    recorder.spin_until(chart_ready, CHART_TIMEOUT_S, "the navigable area", suite)
     progress(f"navigable area: {recorder.area.area_m2 / 1e6:.1f} km2")
-    if any(p.executable == "density_node" for p in setup.infrastructure):
+    if any(n.executable == "density_node" for n in setup.infrastructure):
 
         def density_ready() -> bool:
-            return recorder.density is not None or recorder.error_of("density_node") is not None
+            error = recorder.error_of("density_node")
+            if error:  # the lifecycle manager does not go on: the ship would never sail
+                raise RuntimeError(f"density_node: {error}")
+            return recorder.density is not None
 
-        recorder.spin_until(density_ready, DENSITY_TIMEOUT_S, "the density grid", processes)
-        if recorder.density is None:
-            progress(f"no density grid, planning without: {recorder.error_of('density_node')}")
-        else:
-            progress(f"density grid of {recorder.density.positions} AIS positions")
+        recorder.spin_until(density_ready, DENSITY_TIMEOUT_S, "the density grid", suite)
+        progress(f"density grid of {recorder.density.positions} AIS positions")
     recorder.spin_until(
-        lambda: node.count_publishers("waypoints") > 0 and node.count_subscribers("own_ship/state") > 1,
-        DISCOVERY_TIMEOUT_S,
-        "planner_node",
-        processes,
+        lambda: node.count_publishers("waypoints") > 0, DISCOVERY_TIMEOUT_S, "planner_node", suite
     )
-    traffic, own_ship = setup.simulators
-    processes.append(NodeProcess(traffic, run_dir))
-    recorder.spin_until(
-        lambda: node.count_publishers("ais/reports") > 0, DISCOVERY_TIMEOUT_S, "traffic_node", processes
-    )
-    processes.append(NodeProcess(own_ship, run_dir))
-    recorder.spin_until(lambda: bool(recorder.own), DISCOVERY_TIMEOUT_S, "the own ship", processes)
+    recorder.spin_until(lambda: bool(recorder.own), DISCOVERY_TIMEOUT_S, "the own ship", suite)
     progress(f"simulating up to {setup.duration_s:.0f} s at {setup.rate:g} x real time")
-    return _sail(setup, recorder, processes)
+    return _sail(setup, recorder, suite)
 
 
-def _sail(setup: SimSetup, recorder: Recorder, processes: list[NodeProcess]) -> str:
+def _sail(setup: SimSetup, recorder: Recorder, launch: SuiteLaunch) -> str:
     """Spin until the goal is reached or the duration is over; the reason the run ended."""
     goal = setup.goal_local
     wall_limit = time.monotonic() + WALL_MARGIN * setup.duration_s / setup.rate + DISCOVERY_TIMEOUT_S
     next_progress = time.monotonic() + PROGRESS_PERIOD_S
     while True:
         recorder.spin()
-        _check_alive(processes)
+        launch.check()
         t, north, east = recorder.own[-1][:3]
         elapsed = t - setup.start_s
         to_goal = float(np.hypot(east - goal[0], north - goal[1]))

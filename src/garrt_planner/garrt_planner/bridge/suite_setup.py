@@ -1,10 +1,14 @@
-"""What `garrt sim` starts: the node suite's parameters for one scenario (ROS-free).
+"""What `garrt sim` and launch/sim.launch.py start: the node suite's parameters for one scenario
+(ROS-free; the launch description turns them into nodes).
 
 One map frame for every node: the origin of a ready density grid when the scenario names one (the
 grid fixes it), otherwise the midpoint of the own ship's start and the goal. The planner and the
 traffic run on the simulated clock (use_sim_time) that own_ship_node publishes at `rate` simulated
 seconds per wall second from `start_s` (the chart and density nodes publish once, on wall time); traffic_node's scenario time 0 is `start_s` too, so the own ship and the
-targets start together whatever the processes' start-up order.
+targets start together whatever the processes' start-up order. The managed nodes (MANAGED_NODES)
+are brought up by the lifecycle manager; the traffic and the own ship start once they are active.
+A synthetic chart without a density section gets its historical AIS traffic generated
+(garrt_ais_sim.historical_traffic) into the output directory, for the density term.
 """
 
 from __future__ import annotations
@@ -12,13 +16,27 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from garrt_enc.errors import InputError
 from garrt_enc.local_frame import LocalFrame
-from garrt_planner.planning.scenario import DENSITY_PAD_BANDWIDTHS, Scenario, density_origin
+from garrt_planner.planning.scenario import (
+    DENSITY_PAD_BANDWIDTHS,
+    Scenario,
+    chart_paths,
+    density_origin,
+)
+
+if TYPE_CHECKING:
+    from garrt_enc.chart_reader import ChartData
+
+# The lifecycle nodes of the suite, in bring-up order, and the node that brings them up.
+MANAGED_NODES = ("enc_map_node", "density_node")
+LIFECYCLE_MANAGER = "lifecycle_manager"
+HISTORY_FILE = "historical_ais.nmea"  # generated historical AIS of a synthetic chart, in the output directory
+DENSITY_CACHE = "density_cache"  # density_node's grid cache, in the output directory
 
 # The goal counts as reached within this many own-ship lengths (and the route's waypoints use it
 # as their acceptance radius): about the advance of a turn of a ship at its minimum turning radius.
@@ -33,9 +51,15 @@ LOOKAHEAD_LENGTHS = 3.0  # LOS lookahead of a few ship lengths
 
 @dataclass(frozen=True)
 class NodeLaunch:
+    """One node of the suite; its node name is its executable's."""
+
     package: str
     executable: str
     parameters: dict[str, Any]
+
+    @property
+    def managed(self) -> bool:
+        return self.executable in MANAGED_NODES
 
 
 @dataclass(frozen=True)
@@ -47,8 +71,10 @@ class SimSetup:
     duration_s: float  # simulated seconds at most
     route_latlon: list[tuple[float, float]]  # the own ship's nominal route, start to goal
     arrival_radius_m: float
-    infrastructure: list[NodeLaunch]  # the chart, density and planner nodes, started first
+    infrastructure: list[NodeLaunch]  # the chart, density and planner nodes and their lifecycle manager
     simulators: list[NodeLaunch] = field(default_factory=list)  # traffic, then the own ship (the clock)
+    generated_history: Path | None = None  # historical AIS to generate for the density, when needed
+    output_dir: Path | None = None  # where the generated history and the density cache go
 
     @property
     def goal_local(self) -> np.ndarray:
@@ -167,6 +193,12 @@ def own_ship_parameters(
     }
 
 
+def lifecycle_manager(nodes: list[NodeLaunch]) -> NodeLaunch:
+    """The lifecycle manager of the managed ones among `nodes`, bringing them up at start."""
+    names = [node.executable for node in nodes if node.managed]
+    return NodeLaunch("garrt_planner", LIFECYCLE_MANAGER, {"node_names": names, "autostart": True})
+
+
 def _duration_s(scenario: Scenario, frame: LocalFrame, duration_s: float | None) -> float:
     if duration_s is None:
         speed = scenario.own_ship.speed_kn * 1852.0 / 3600.0
@@ -187,6 +219,8 @@ def make_setup(
     density_ais: list[Path] | None = None,
     duration_s: float | None = None,
     cache_dir: Path | None = None,
+    generated_history: Path | None = None,
+    output_dir: Path | None = None,
 ) -> SimSetup:
     """The node suite for a scenario. `density_ais`: AIS files for the density (overrides the scenario's)."""
     if not (math.isfinite(rate) and rate > 0):
@@ -204,6 +238,7 @@ def make_setup(
     if grid is not None:
         nodes.append(NodeLaunch("garrt_planner", "density_node", {**origin, **grid}))
     nodes.append(NodeLaunch("garrt_planner", "planner_node", {**sim_time, **planner_parameters(scenario)}))
+    nodes.append(lifecycle_manager(nodes))
     # traffic_node reads the raw target list of the file, routes included
     traffic = {
         **sim_time,
@@ -218,4 +253,66 @@ def make_setup(
         NodeLaunch("garrt_ais_sim", "traffic_node", traffic),
         NodeLaunch("garrt_ais_sim", "own_ship_node", own_ship),
     ]
-    return SimSetup(scenario, frame, start_s, rate, duration_s, route, arrival, nodes, simulators)
+    return SimSetup(
+        scenario,
+        frame,
+        start_s,
+        rate,
+        duration_s,
+        route,
+        arrival,
+        nodes,
+        simulators,
+        generated_history,
+        output_dir,
+    )
+
+
+def sim_setup(
+    scenario: Scenario, *, rate: float, start_s: float, output_dir: Path, duration_s: float | None = None
+) -> tuple[SimSetup, ChartData]:
+    """The suite for a scenario, and its chart. Generated history and the density cache go to
+    `output_dir` (the history is only named here: `write_generated_history` writes it)."""
+    from garrt_enc.chart_reader import read_charts
+
+    chart = read_charts(chart_paths(scenario))
+    history = None
+    if scenario.density is None and scenario.chart.get("synthetic"):
+        history = (output_dir / HISTORY_FILE).resolve()
+    setup = make_setup(
+        scenario,
+        rate=rate,
+        start_s=start_s,
+        chart_bounds=chart.bounds,
+        density_ais=[history] if history else None,
+        duration_s=duration_s,
+        cache_dir=(output_dir / DENSITY_CACHE).resolve(),
+        generated_history=history,
+        output_dir=output_dir,
+    )
+    return setup, chart
+
+
+def write_generated_history(setup: SimSetup, chart: ChartData) -> None:
+    """Historical AIS traffic of the chart (all draught classes), when the setup needs it."""
+    from garrt_ais_sim.historical_traffic import TrafficParams, generate_traffic, write_nmea
+    from garrt_ais_sim.traffic_cli import DEFAULT_DRAUGHT_CLASSES_M
+    from garrt_enc.area_builder import build_navigable_area
+
+    if setup.generated_history is None:
+        return
+    areas = []
+    for draught in DEFAULT_DRAUGHT_CLASSES_M:
+        try:
+            area, _ = build_navigable_area(
+                chart,
+                draught,
+                geofilter=setup.scenario.chart.get("geofilter"),
+                simplify_m=5.0,
+                origin=setup.frame,
+            )
+        except InputError:  # no water that deep: no vessels of that class
+            continue
+        areas.append(area)
+    setup.generated_history.parent.mkdir(parents=True, exist_ok=True)
+    write_nmea(generate_traffic(areas, TrafficParams()).lines, setup.generated_history)

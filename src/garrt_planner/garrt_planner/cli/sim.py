@@ -1,11 +1,13 @@
 """`garrt sim SCENARIO.yaml`: the simulated bridge closing the loop with the planner, and its report.
 
-Starts enc_map_node, density_node (when there is AIS history), planner_node, traffic_node and
-own_ship_node as processes on a simulated clock running `--rate` times real time, sails the encounter
-until the own ship reaches the goal or `--duration` simulated seconds have passed, and writes the
-report directory: report.json, report.png, track.csv, targets.csv, and run/ (node parameter files
-and logs). The synthetic chart has no AIS history of its own: without a `density` section its
-historical traffic is generated (garrt_ais_sim.historical_traffic) into historical_ais.nmea.
+Runs launch/sim.launch.py for the scenario (what `ros2 launch garrt_planner sim.launch.py
+scenario:=SCENARIO.yaml` starts): enc_map_node, density_node (when there is AIS history),
+planner_node and their lifecycle manager, then traffic_node and own_ship_node, on a simulated clock
+running `--rate` times real time. It sails the encounter until the own ship reaches the goal or
+`--duration` simulated seconds have passed, and writes the report directory: report.json,
+report.png, track.csv, targets.csv, and run/ (the nodes' logs). The synthetic chart has no AIS
+history of its own: without a `density` section its historical traffic is generated
+(garrt_ais_sim.historical_traffic) into historical_ais.nmea.
 
 The exit code is 0 when the own ship reached the goal without entering a target's domain or water
 shallower than draught + clearance, 1 otherwise (the report is still written).
@@ -20,16 +22,13 @@ import shutil
 import time
 from pathlib import Path
 
-from garrt_enc.chart_reader import ChartData
 from garrt_enc.errors import InputError
-from garrt_enc.local_frame import LocalFrame
 from garrt_planner.bridge.report import REPORT_FILES
-from garrt_planner.planning.scenario import Scenario, chart_paths, load_scenario
+from garrt_planner.bridge.suite_setup import DENSITY_CACHE, HISTORY_FILE
+from garrt_planner.planning.scenario import load_scenario
 
 DEFAULT_RATE = 10.0  # simulated seconds per wall second: an encounter of 15 min in 1.5 min
-HISTORY_FILE = "historical_ais.nmea"
 RUN_DIR = "run"
-DENSITY_CACHE = "density_cache"
 OWN_ENTRIES = {*REPORT_FILES, HISTORY_FILE, RUN_DIR, DENSITY_CACHE}
 
 
@@ -69,31 +68,10 @@ def _is_sim_report(path: Path) -> bool:
         return False
 
 
-def generate_history(chart: ChartData, scenario: Scenario, frame: LocalFrame, out: Path) -> Path:
-    """Historical AIS traffic of the chart (all draught classes) written as NMEA to `out`."""
-    from garrt_ais_sim.historical_traffic import TrafficParams, generate_traffic, write_nmea
-    from garrt_ais_sim.traffic_cli import DEFAULT_DRAUGHT_CLASSES_M
-    from garrt_enc.area_builder import build_navigable_area
-
-    areas = []
-    for draught in DEFAULT_DRAUGHT_CLASSES_M:
-        try:
-            area, _ = build_navigable_area(
-                chart, draught, geofilter=scenario.chart.get("geofilter"), simplify_m=5.0, origin=frame
-            )
-        except InputError:  # no water that deep: no vessels of that class
-            continue
-        areas.append(area)
-    result = generate_traffic(areas, TrafficParams())
-    write_nmea(result.lines, out)
-    return out
-
-
 def run(args: argparse.Namespace) -> int:
-    from garrt_enc.chart_reader import read_charts
     from garrt_planner.bridge.report import write_report
     from garrt_planner.bridge.runner import progress, run_simulation
-    from garrt_planner.bridge.suite_setup import make_setup, map_frame
+    from garrt_planner.bridge.suite_setup import sim_setup
 
     scenario = load_scenario(args.scenario)
     if args.rate is not None and not (math.isfinite(args.rate) and args.rate > 0):
@@ -101,19 +79,12 @@ def run(args: argparse.Namespace) -> int:
     out = args.report or Path(f"sim-{scenario.name}")
     prepare_report_dir(out, args.force)
     progress(f"{scenario.name}: reading the chart")
-    chart = read_charts(chart_paths(scenario))
-    density_ais = None
-    if scenario.density is None and scenario.chart.get("synthetic"):
-        progress("generating the synthetic chart's historical AIS traffic")
-        density_ais = [generate_history(chart, scenario, map_frame(scenario), out / HISTORY_FILE)]
-    setup = make_setup(
+    setup, chart = sim_setup(
         scenario,
         rate=args.rate,
         start_s=float(math.floor(time.time())),
-        chart_bounds=chart.bounds,
-        density_ais=density_ais,
+        output_dir=out,
         duration_s=args.duration,
-        cache_dir=(out / DENSITY_CACHE).resolve(),
     )
     record = run_simulation(setup, out.resolve() / RUN_DIR)
     progress("writing the report")

@@ -1,19 +1,20 @@
-"""DensityGrid <-> garrt_msgs/DensityGrid, and its nav_msgs/OccupancyGrid picture for RViz."""
+"""DensityGrid <-> garrt_msgs/DensityGrid, and the density as a costmap-style nav_msgs/OccupancyGrid."""
 
 from __future__ import annotations
 
 import numpy as np
 from nav_msgs.msg import OccupancyGrid
 
+from garrt_enc.local_frame import MAP_FRAME_ID
 from garrt_msgs.msg import DensityGrid as DensityGridMsg
 from garrt_planner.density.grid import DensityGrid
 
 MIN_RESOLUTION_M, MAX_RESOLUTION_M = 1.0, 5000.0  # the range of density_node's resolution_m parameter
 
 
-def to_message(grid: DensityGrid, stamp=None) -> DensityGridMsg:
+def to_message(grid: DensityGrid, stamp=None, frame_id: str = MAP_FRAME_ID) -> DensityGridMsg:
     msg = DensityGridMsg()
-    msg.header.frame_id = "map"
+    msg.header.frame_id = frame_id
     if stamp is not None:
         msg.header.stamp = stamp
     msg.origin_latitude, msg.origin_longitude = float(grid.origin_lat), float(grid.origin_lon)
@@ -55,10 +56,13 @@ def from_message(msg: DensityGridMsg) -> DensityGrid:
     )
 
 
-def to_occupancy_grid(grid: DensityGrid, stamp=None) -> OccupancyGrid:
-    """The density as 0-100 "occupancy" (100 = the most sailed water), x = east, y = north."""
+def to_costmap(grid: DensityGrid, stamp=None, frame_id: str = MAP_FRAME_ID) -> OccupancyGrid:
+    """The density as a cost in percent, 100 (1 - F): 0 where ships of the class sailed most, 100 where
+    none sailed. The planner's own density cost per metre, w1 (1 - F), in the grid's cells; it knows
+    nothing of land and shoals (the chart does). x = east, y = north (REP-103), cell centres as the
+    grid's."""
     msg = OccupancyGrid()
-    msg.header.frame_id = "map"
+    msg.header.frame_id = frame_id
     if stamp is not None:
         msg.header.stamp = stamp
     msg.info.resolution = float(grid.resolution_m)
@@ -66,5 +70,6 @@ def to_occupancy_grid(grid: DensityGrid, stamp=None) -> OccupancyGrid:
     msg.info.origin.position.x = float(grid.east0 - grid.resolution_m / 2)
     msg.info.origin.position.y = float(grid.north0 - grid.resolution_m / 2)
     msg.info.origin.orientation.w = 1.0
-    msg.data = np.clip(np.rint(grid.values * 100.0), 0, 100).astype(np.int8).ravel().tolist()
+    cost = np.rint(100.0 * (1.0 - np.clip(grid.values, 0.0, 1.0)))
+    msg.data = cost.astype(np.int8).ravel().tolist()
     return msg

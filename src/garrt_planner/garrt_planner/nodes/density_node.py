@@ -1,11 +1,15 @@
-"""density_node: builds (or loads) the density grids for the configured draught classes and serves them.
+"""density_node: a managed node that builds (or loads) the density grids for the configured draught
+classes and serves them.
 
 Each class D is the kernel density of the AIS positions of vessels at least D deep (the paper's N_D).
-Grids are published on `density_grid` with transient-local QoS (one message per class, all kept for
-late subscribers), served by `get_density_grid` (GetDensityGrid: the largest class <= the asked
-draught), and drawn as a nav_msgs/OccupancyGrid on `density_grid/occupancy`. Built grids are cached
-on disk and reused while the AIS files and parameters are unchanged. Bad input goes to /diagnostics;
-the node stays up.
+Lifecycle (garrt_enc.ros_lifecycle): configure checks the parameters and builds or loads the grids
+(unreadable AIS, no vessel in the region or a bad grid file fails it with the reason on
+/diagnostics; a class without vessels that deep is left out with a note); activate publishes them on
+`density_grid` with transient-local QoS (one message per class, all kept for late subscribers),
+serves `get_density_grid` (GetDensityGrid: the largest class <= the asked draught) and publishes
+the costmap-style layer `density_grid/costmap` (nav_msgs/OccupancyGrid, 100 (1 - F): 0 = the most
+sailed water, 100 = never sailed). Built grids are cached on disk and reused while the AIS files and
+parameters are unchanged. A run-time parameter change builds again; `frame_id` is read-only.
 """
 
 from __future__ import annotations
@@ -15,22 +19,32 @@ import sys
 from pathlib import Path
 
 from nav_msgs.msg import OccupancyGrid
-from rclpy.callback_groups import MutuallyExclusiveCallbackGroup
-from rclpy.node import Node
 from rclpy.parameter import Parameter
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
 from garrt_ais_sim.ais_records import KNOT_M_S
-from garrt_enc.ros_parameters import ParameterSpec, declare_parameters, parameter_values
+from garrt_enc.local_frame import MAP_FRAME_ID
+from garrt_enc.ros_lifecycle import ManagedNode
+from garrt_enc.ros_parameters import ParameterSpec
 from garrt_enc.ros_runtime import run_node
-from garrt_enc.ros_status import NodeStatus
 from garrt_msgs.msg import DensityGrid as DensityGridMsg
 from garrt_msgs.srv import GetDensityGrid
 from garrt_planner.density.build import SOG_MAX_KN, SOG_MIN_KN, DensityParams, cached_density_grid
 from garrt_planner.density.grid import DensityGrid
-from garrt_planner.nodes.density_message import to_message, to_occupancy_grid
+from garrt_planner.nodes.density_message import MAX_RESOLUTION_M, MIN_RESOLUTION_M, to_costmap, to_message
 
 MAX_CLASSES = 16
+MAX_SOG_KN = 102.2  # the largest speed an AIS position report can carry
+LATCHED_GRIDS = QoSProfile(
+    history=HistoryPolicy.KEEP_LAST,
+    depth=MAX_CLASSES,
+    reliability=ReliabilityPolicy.RELIABLE,
+    durability=DurabilityPolicy.TRANSIENT_LOCAL,
+)
+LATCHED = QoSProfile(
+    depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL
+)
+CORE_DEFAULTS = DensityParams(bbox_deg=(-1.0, -1.0, 1.0, 1.0))  # for its defaults only
 
 PARAMETERS = [
     ParameterSpec(
@@ -48,105 +62,140 @@ PARAMETERS = [
     ParameterSpec(
         "bbox",
         [],
-        "region R [lon_min, lat_min, lon_max, lat_max], deg",
+        "region R [lon_min, lat_min, lon_max, lat_max], deg (needed with ais_paths)",
+        minimum=-180.0,
+        maximum=180.0,
         array_type=Parameter.Type.DOUBLE_ARRAY,
+        sizes=(0, 4),
     ),
-    ParameterSpec("origin_lat", math.nan, "map-frame origin latitude, deg (the chart's); NaN: bbox centre"),
-    ParameterSpec("origin_lon", math.nan, "map-frame origin longitude, deg (the chart's); NaN: bbox centre"),
+    ParameterSpec(
+        "origin_lat",
+        math.nan,
+        "map-frame origin latitude, deg (the chart's); NaN: bbox centre",
+        minimum=-90.0,
+        maximum=90.0,
+    ),
+    ParameterSpec(
+        "origin_lon",
+        math.nan,
+        "map-frame origin longitude, deg (the chart's); NaN: bbox centre",
+        minimum=-180.0,
+        maximum=180.0,
+    ),
     ParameterSpec(
         "draught_classes",
         [0.0],
         "minimum draughts D, m, one grid each",
+        minimum=0.0,
+        maximum=30.0,
         array_type=Parameter.Type.DOUBLE_ARRAY,
+        sizes=tuple(range(1, MAX_CLASSES + 1)),
     ),
-    ParameterSpec("bandwidth_m", 150.0, "Gaussian kernel bandwidth h, m", minimum=1.0, maximum=10000.0),
-    ParameterSpec("resolution_m", 25.0, "grid cell size, m", minimum=1.0, maximum=5000.0),
-    ParameterSpec("sog_min_kn", SOG_MIN_KN, "speed range V: lower bound, kn (paper: 0.5)", minimum=0.0),
-    ParameterSpec("sog_max_kn", SOG_MAX_KN, "speed range V: upper bound, kn (paper: 50)", minimum=0.0),
+    ParameterSpec(
+        "bandwidth_m",
+        CORE_DEFAULTS.bandwidth_m,
+        "Gaussian kernel bandwidth h, m",
+        minimum=1.0,
+        maximum=10000.0,
+    ),
+    ParameterSpec(
+        "resolution_m",
+        CORE_DEFAULTS.resolution_m,
+        "grid cell size, m",
+        minimum=MIN_RESOLUTION_M,
+        maximum=MAX_RESOLUTION_M,
+    ),
+    ParameterSpec(
+        "sog_min_kn",
+        SOG_MIN_KN,
+        "speed range V: lower bound, kn (paper: 0.5)",
+        minimum=0.0,
+        maximum=MAX_SOG_KN,
+    ),
+    ParameterSpec(
+        "sog_max_kn",
+        SOG_MAX_KN,
+        "speed range V: upper bound, kn (paper: 50)",
+        minimum=0.0,
+        maximum=MAX_SOG_KN,
+    ),
     ParameterSpec(
         "cache_dir", str(Path.home() / ".cache" / "garrt" / "density"), "where built grids are kept"
     ),
     ParameterSpec(
-        "visualised_draught", math.inf, "draught class drawn on density_grid/occupancy (inf: largest)"
+        "costmap_draught_m",
+        math.nan,
+        "draught class shown on density_grid/costmap: the largest class <= this, m; NaN: the largest",
+        minimum=0.0,
+        maximum=30.0,
     ),
+    ParameterSpec("frame_id", MAP_FRAME_ID, "frame_id of the grids and the costmap", read_only=True),
 ]
 
 
-class DensityNode(Node):
-    def __init__(self) -> None:
-        super().__init__("density_node")
-        declare_parameters(self, PARAMETERS)
-        latched = QoSProfile(
-            history=HistoryPolicy.KEEP_LAST,
-            depth=MAX_CLASSES,
-            reliability=ReliabilityPolicy.RELIABLE,
-            durability=DurabilityPolicy.TRANSIENT_LOCAL,
-        )
-        self._grid_publisher = self.create_publisher(DensityGridMsg, "density_grid", latched)
-        picture_qos = QoSProfile(
-            depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL
-        )
-        self._picture_publisher = self.create_publisher(OccupancyGrid, "density_grid/occupancy", picture_qos)
-        self._status = NodeStatus(self, "density_node: density grids")
-        self._grids: dict[float, DensityGrid] = {}
-        self.create_service(GetDensityGrid, "get_density_grid", self._on_get_density_grid)
-        self._build_requested = True
-        self.add_post_set_parameters_callback(self._on_parameters_set)
-        self.create_timer(0.1, self._build_if_requested, callback_group=MutuallyExclusiveCallbackGroup())
+class DensityNode(ManagedNode):
+    PARAMETERS = PARAMETERS
 
-    def _on_parameters_set(self, params: list[Parameter]) -> None:
-        self._build_requested = True
+    def __init__(self) -> None:
+        super().__init__("density_node", "density_node: density grids")
+        self._grids: dict[float, DensityGrid] = {}
+
+    def create_interfaces(self) -> None:
+        self._grid_publisher = self.create_lifecycle_publisher(DensityGridMsg, "density_grid", LATCHED_GRIDS)
+        self._costmap_publisher = self.create_lifecycle_publisher(
+            OccupancyGrid, "density_grid/costmap", LATCHED
+        )
+        self._service = self.create_service(GetDensityGrid, "get_density_grid", self._on_get_density_grid)
+
+    def destroy_interfaces(self) -> None:
+        self.destroy_lifecycle_publisher(self._grid_publisher)
+        self.destroy_lifecycle_publisher(self._costmap_publisher)
+        self.destroy_service(self._service)
+
+    def free(self) -> None:
+        self._grids = {}
+
+    def load(self, values: dict) -> tuple[str, dict[str, object]]:
+        grids, failures = self._build(values)
+        if not grids:
+            raise ValueError(f"no density grid: {'; '.join(failures)}")
+        self._grids = grids
+        message = f"{len(grids)} density grid(s) for draught classes {sorted(grids)} m" + (
+            f"; failed: {'; '.join(failures)}" if failures else ""
+        )
+        return message, {f"positions_{d:g}m": g.positions for d, g in grids.items()}
+
+    def publish(self) -> None:
+        stamp = self.get_clock().now().to_msg()
+        values = self.values()
+        for grid in self._grids.values():
+            self._grid_publisher.publish(to_message(grid, stamp, values["frame_id"]))
+        shown = values["costmap_draught_m"]
+        classes = [d for d in self._grids if math.isnan(shown) or d <= shown] or list(self._grids)
+        self._costmap_publisher.publish(to_costmap(self._grids[max(classes)], stamp, values["frame_id"]))
 
     def _on_get_density_grid(self, request, response):
+        if not self.active:
+            response.success, response.message = False, "density_node is not active"
+            return response
         if not math.isfinite(request.min_draught) or request.min_draught < 0:
             response.success, response.message = (
                 False,
                 f"min_draught must be finite and >= 0, got {request.min_draught}",
             )
             return response
-        grids = dict(self._grids)  # the build timer may replace the dict meanwhile
+        grids = dict(self._grids)  # a run-time rebuild may replace the dict meanwhile
         fitting = [d for d in grids if d <= request.min_draught]
         if not fitting:
             response.success = False
-            response.message = (
-                f"no grid for draught {request.min_draught:g} m: classes {sorted(grids)}"
-                if grids
-                else f"no density grid yet ({self._status.message})"
-            )
+            response.message = f"no grid for draught {request.min_draught:g} m: classes {sorted(grids)}"
             return response
         best = max(fitting)
-        response.success, response.grid = True, to_message(grids[best], self.get_clock().now().to_msg())
+        stamp = self.get_clock().now().to_msg()
+        response.success = True
+        response.grid = to_message(grids[best], stamp, self.values()["frame_id"])
         response.message = f"grid of vessels >= {best:g} m deep, {grids[best].positions} positions"
         return response
-
-    def _build_if_requested(self) -> None:
-        if not self._build_requested:
-            return
-        self._build_requested = False
-        try:
-            grids, failures = self._build(parameter_values(self, PARAMETERS))
-        except (ValueError, OSError) as error:  # InputError is a ValueError
-            self._status.error(f"no density grid: {error}")
-            return
-        if not grids:
-            self._status.error(f"no density grid: {'; '.join(failures)}")
-            return
-        self._grids = grids
-        stamp = self.get_clock().now().to_msg()
-        for grid in grids.values():
-            self._grid_publisher.publish(to_message(grid, stamp))
-        shown = self._get_parameter("visualised_draught")
-        classes = [d for d in grids if d <= shown] or list(grids)
-        self._picture_publisher.publish(to_occupancy_grid(grids[max(classes)], stamp))
-        report = self._status.warn if failures else self._status.ok
-        report(
-            f"{len(grids)} density grid(s) for draught classes {sorted(grids)} m"
-            + (f"; failed: {'; '.join(failures)}" if failures else ""),
-            **{f"positions_{d:g}m": g.positions for d, g in grids.items()},
-        )
-
-    def _get_parameter(self, name: str):
-        return parameter_values(self, [s for s in PARAMETERS if s.name == name])[name]
 
     def _build(self, values: dict) -> tuple[dict[float, DensityGrid], list[str]]:
         """The grids by draught class, and a message for each class that could not be built."""
@@ -155,16 +204,13 @@ class DensityNode(Node):
             return {grid.min_draught_m: grid for grid in loaded}, []
         if not values["ais_paths"]:
             raise ValueError("set ais_paths (historical AIS) or grid_paths (ready grids)")
-        if len(values["bbox"]) != 4:
-            raise ValueError(f"bbox needs [lon_min, lat_min, lon_max, lat_max], got {list(values['bbox'])}")
-        classes = sorted(set(values["draught_classes"]))
-        if not classes or len(classes) > MAX_CLASSES:
-            raise ValueError(f"draught_classes needs 1 to {MAX_CLASSES} values, got {classes}")
+        if not values["bbox"]:
+            raise ValueError("ais_paths need bbox [lon_min, lat_min, lon_max, lat_max]")
         origin = None
         if math.isfinite(values["origin_lat"]) and math.isfinite(values["origin_lon"]):
             origin = (values["origin_lat"], values["origin_lon"])
         grids, failures = {}, []
-        for draught in classes:
+        for draught in sorted(set(values["draught_classes"])):
             params = DensityParams(
                 bbox_deg=tuple(values["bbox"]),
                 sog_min_m_s=values["sog_min_kn"] * KNOT_M_S,

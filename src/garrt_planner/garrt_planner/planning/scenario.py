@@ -19,7 +19,7 @@ import yaml
 from garrt_ais_sim.ais_records import KNOT_M_S
 from garrt_enc.errors import InputError
 from garrt_enc.local_frame import LocalFrame
-from garrt_enc.navigable_area import NavigableArea
+from garrt_enc.navigable_area import DEFAULT_CLEARANCE_M, NavigableArea
 from garrt_planner.encounter.kinematics import OwnShip, Vessel
 from garrt_planner.planning.planner import PlannerParameters, PlanningProblem
 from garrt_planner.search.rrt_star import SearchParameters
@@ -85,7 +85,7 @@ PLANNER_DEFAULTS = {
     "step_m": 300.0,
     "seed": 1,
 }
-CHART_DEFAULTS = {"clearance_m": 0.5, "simplify_m": 0.0}
+CHART_DEFAULTS = {"clearance_m": DEFAULT_CLEARANCE_M, "simplify_m": 0.0}
 DENSITY_PAD_BANDWIDTHS = 3.0  # the density grid reaches this far beyond the navigable area
 DENSITY_DEFAULTS = {"bandwidth_m": 200.0, "resolution_m": 50.0, "sog_kn": (0.5, 50.0)}
 
