@@ -7,6 +7,8 @@
   <maintainer email="garrt@example.com">GARRT developers</maintainer>
   <license>Apache-2.0</license>
 
+  <buildtool_depend>python3-setuptools</buildtool_depend>
+
   <exec_depend>rclpy</exec_depend>
   <exec_depend>std_msgs</exec_depend>
   <exec_depend>geometry_msgs</exec_depend>
@@ -23,6 +25,13 @@
   <exec_depend>python3-matplotlib</exec_depend>
   <exec_depend>python3-kdepy-pip</exec_depend>
   <exec_depend>python3-dask</exec_depend>
+  <exec_depend>python3-distributed</exec_depend>
+  <exec_depend>lifecycle_msgs</exec_depend>
+  <exec_depend>std_srvs</exec_depend>
+  <!-- the launch files -->
+  <exec_depend>launch</exec_depend>
+  <exec_depend>launch_ros</exec_depend>
+  <exec_depend>ament_index_python</exec_depend>
   <test_depend>python3-pytest</test_depend>
 
   <export>

@@ -1,6 +1,6 @@
-"""The launch files without launch_ros (not installable here): they compile, every Node names an entry
-point its package declares, every parameter file exists in config/, and every parameter set there is
-one the node declares."""
+"""The launch files compile and define a description, and config/garrt.yaml, the suite's parameter
+file, sets only parameters its nodes declare, with values their specs allow. (That the launch files
+run is shown by the integration tests that launch them.)"""
 
 from __future__ import annotations
 
@@ -16,37 +16,25 @@ import yaml
 REPO = Path(__file__).resolve().parents[2]
 LAUNCH_DIR = REPO / "src" / "garrt_planner" / "launch"
 LAUNCH_FILES = sorted(LAUNCH_DIR.glob("*.launch.py"))
-ROS_PARAMETERS = {"use_sim_time"}  # declared by rclpy for every node
+SUITE_CONFIG = REPO / "config" / "garrt.yaml"
+PACKAGES = ["garrt_enc", "garrt_ais_sim", "garrt_planner"]
 
 
-def _entry_points(package: str) -> dict[str, str]:
-    """executable -> module of a package's console_scripts in setup.py."""
-    text = (REPO / "src" / package / "setup.py").read_text()
-    return dict(re.findall(r'"(\w+) = ([\w.]+):main"', text))
+def _node_modules() -> dict[str, str]:
+    """executable -> module of every console script named *_node or *_manager."""
+    modules = {}
+    for package in PACKAGES:
+        text = (REPO / "src" / package / "setup.py").read_text()
+        modules.update(dict(re.findall(r'"(\w+(?:_node|_manager)) = ([\w.]+):main"', text)))
+    return modules
 
 
-def _nodes(path: Path) -> list[dict]:
-    """The keyword arguments of every Node(...) call, constants only, plus the .yaml names it passes."""
-    nodes = []
-    for call in ast.walk(ast.parse(path.read_text())):
-        if isinstance(call, ast.Call) and getattr(call.func, "id", None) == "Node":
-            keywords = {k.arg: k.value for k in call.keywords}
-            files = [
-                c.value
-                for c in ast.walk(call)
-                if isinstance(c, ast.Constant) and str(c.value).endswith(".yaml")
-            ]
-            nodes.append({
-                "package": keywords["package"].value,
-                "executable": keywords["executable"].value,
-                "parameter_files": files,
-            })  # fmt: skip
-    return nodes
+def _specs(executable: str) -> list:
+    return importlib.import_module(_node_modules()[executable]).PARAMETERS
 
 
-def _declared_parameters(module: str) -> set[str]:
-    """The names of the ParameterSpec entries a node module declares (its PARAMETERS list)."""
-    return {spec.name for spec in importlib.import_module(module).PARAMETERS}
+def _sections() -> dict[str, dict]:
+    return {name: body["ros__parameters"] for name, body in yaml.safe_load(SUITE_CONFIG.read_text()).items()}
 
 
 def test_the_suite_and_the_simulation_have_launch_files():
@@ -60,27 +48,33 @@ def test_launch_file_compiles_and_defines_a_description(path, tmp_path):
     assert "generate_launch_description" in functions
 
 
-@pytest.mark.parametrize("path", LAUNCH_FILES, ids=lambda p: p.name)
-def test_nodes_name_declared_entry_points_and_existing_parameter_files(path):
-    nodes = _nodes(path)
-    assert nodes
-    for node in nodes:
-        entry_points = _entry_points(node["package"])
-        assert node["executable"] in entry_points, f"{path.name}: {node} not in {sorted(entry_points)}"
-        assert node["parameter_files"], f"{path.name}: {node['executable']} has no parameter file"
-        declared = _declared_parameters(entry_points[node["executable"]]) | ROS_PARAMETERS
-        for name in node["parameter_files"]:
-            config = REPO / "config" / name
-            assert config.is_file(), f"{path.name} names {name}, missing from config/"
-            sections = yaml.safe_load(config.read_text())
-            parameters = sections[node["executable"]]["ros__parameters"]
-            unknown = set(parameters) - declared
-            assert not unknown, f"config/{name}: {sorted(unknown)} are not parameters of {node['executable']}"
+@pytest.mark.parametrize("node", sorted(set(_sections()) - {"/**"}))
+def test_each_section_sets_declared_parameters_with_allowed_values(node):
+    from garrt_enc.ros_parameters import check_values
+
+    assert node in _node_modules(), f"config/garrt.yaml: {node} is no node of the suite"
+    specs = _specs(node)
+    values = _sections()[node]
+    unknown = set(values) - {spec.name for spec in specs} - {"use_sim_time"}
+    assert not unknown, f"config/garrt.yaml: {sorted(unknown)} are not parameters of {node}"
+    assert check_values(values, specs) is None
 
 
-def test_the_simulation_includes_the_suite():
-    text = (LAUNCH_DIR / "sim.launch.py").read_text()
-    included = re.findall(r'"(\w+\.launch\.py)"', text)
-    assert included == ["garrt.launch.py"] and (LAUNCH_DIR / included[0]).is_file()
-    executables = {n["executable"] for n in _nodes(LAUNCH_DIR / "sim.launch.py")}
-    assert executables == {"own_ship_node", "traffic_node"}
+def test_the_shared_section_is_read_by_several_nodes_and_allowed_by_each():
+    """`/**` holds what the nodes share (origin, route): each value is declared by two nodes at least
+    and allowed by every node that declares it."""
+    from garrt_enc.ros_parameters import check_values
+
+    shared = _sections()["/**"]
+    readers = {name: [node for node in _sections() if node != "/**" and name in {s.name for s in _specs(node)}]
+               for name in shared}  # fmt: skip
+    assert all(len(nodes) >= 2 for nodes in readers.values()), readers
+    for node in {node for nodes in readers.values() for node in nodes}:
+        assert check_values(shared, _specs(node)) is None, node
+
+
+def test_no_parameter_is_set_in_two_places():
+    sections = _sections()
+    shared = set(sections.pop("/**"))
+    twice = {node: sorted(shared & set(values)) for node, values in sections.items() if shared & set(values)}
+    assert not twice, f"config/garrt.yaml sets these both in /** and in a node's section: {twice}"

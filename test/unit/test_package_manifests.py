@@ -1,5 +1,6 @@
-"""Every package.xml lists what its package imports, so `colcon build` and `rosdep install` on a
-ROS 2 Jazzy install bring in everything the nodes need."""
+"""Every package.xml lists what its package imports (its modules and its launch files) and what its
+setup.py needs to build, so `colcon build` and `rosdep install` on a ROS 2 Jazzy install bring in
+everything the nodes and the launch files need."""
 
 from __future__ import annotations
 
@@ -28,23 +29,53 @@ ROSDEP_KEYS = {
     "rosbags": "python3-rosbags-pip",
     "pyarrow": "python3-pyarrow",
     "dask": "python3-dask",
+    "dask.distributed": "python3-distributed",  # dask's distributed scheduler is a distribution of its own
+    "setuptools": "python3-setuptools",
 }
 
 
-def _imports(package: str) -> set[str]:
+def _imported_by(paths) -> set[str]:
+    """Top-level names imported, and the dotted names ROSDEP_KEYS knows (dask.distributed)."""
     names = set()
-    for path in (SRC / package / package).rglob("*.py"):
+    for path in paths:
         for node in ast.walk(ast.parse(path.read_text())):
+            modules = []
             if isinstance(node, ast.Import):
-                names.update(alias.name.split(".")[0] for alias in node.names)
+                modules = [alias.name for alias in node.names]
             elif isinstance(node, ast.ImportFrom) and node.level == 0 and node.module:
-                names.add(node.module.split(".")[0])
-    return names - set(sys.stdlib_module_names) - {package}
+                modules = [node.module]
+            for module in modules:
+                names.add(module.split(".")[0])
+                if module in ROSDEP_KEYS:
+                    names.add(module)
+    return names - set(sys.stdlib_module_names)
+
+
+def _imports(package: str) -> set[str]:
+    """What the package's modules and launch files import at run time."""
+    paths = [*(SRC / package / package).rglob("*.py"), *(SRC / package / "launch").glob("*.launch.py")]
+    return _imported_by(paths) - {package}
 
 
 def _declared(package: str) -> set[str]:
     root = ET.parse(SRC / package / "package.xml").getroot()
     return {e.text for e in root if e.tag in ("depend", "exec_depend", "build_depend")}
+
+
+def _build_tools(package: str) -> set[str]:
+    root = ET.parse(SRC / package / "package.xml").getroot()
+    return {e.text for e in root if e.tag in ("buildtool_depend", "depend", "build_depend")}
+
+
+@pytest.mark.parametrize("package", PYTHON_PACKAGES)
+def test_package_xml_declares_what_setup_py_imports_to_build(package):
+    needed = {ROSDEP_KEYS.get(name, name) for name in _imported_by([SRC / package / "setup.py"])}
+    missing = sorted(needed - _build_tools(package))
+    assert not missing, f"{package}/package.xml lacks <buildtool_depend> for: {missing}"
+
+
+def test_the_launch_files_are_read():
+    assert {"launch", "launch_ros", "ament_index_python"} <= _imports("garrt_planner")
 
 
 @pytest.mark.parametrize("package", PYTHON_PACKAGES)

@@ -88,7 +88,15 @@ def demo_setup():
 def test_demo_makes_one_frame_one_clock_and_the_route_for_every_node(demo_setup):
     setup, _ = demo_setup
     nodes = {n.executable: n.parameters for n in setup.infrastructure + setup.simulators}
-    assert list(nodes) == ["enc_map_node", "planner_node", "traffic_node", "own_ship_node"]  # no AIS given
+    # no AIS given: no density_node
+    assert list(nodes) == [
+        "enc_map_node",
+        "planner_node",
+        "lifecycle_manager",
+        "traffic_node",
+        "own_ship_node",
+    ]
+    assert nodes["lifecycle_manager"] == {"node_names": ["enc_map_node"], "autostart": True}
     origins = {(p["origin_lat"], p["origin_lon"]) for p in nodes.values() if "origin_lat" in p}
     assert origins == {(setup.frame.origin_lat, setup.frame.origin_lon)} and len(origins) == 1
     own = nodes["own_ship_node"]
