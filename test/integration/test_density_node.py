@@ -1,4 +1,5 @@
-"""density_node as a real process: grids from real AIS, the GetDensityGrid service, bad input."""
+"""density_node as a real process: a managed node; grids from real AIS, the GetDensityGrid service,
+the costmap-style layer, parameters refused with a reason, and bad input failing configure."""
 
 from __future__ import annotations
 
@@ -12,7 +13,7 @@ from nav_msgs.msg import OccupancyGrid
 from data_paths import shared_data
 from garrt_msgs.msg import DensityGrid
 from garrt_msgs.srv import GetDensityGrid
-from ros_harness import LATCHED, set_parameters
+from ros_harness import LATCHED, change_state, lifecycle_state, set_parameters
 
 pytestmark = pytest.mark.integration
 # Kattegat off Gothenburg: the drifting 9.4 m vessel plus the traffic of the 5-minute DMA sample.
@@ -68,12 +69,21 @@ def test_grids_reach_a_late_subscriber_and_the_service_picks_the_class(launch, p
     bad = probe.call(GetDensityGrid, "get_density_grid", GetDensityGrid.Request(min_draught=math.nan))
     assert not bad.success and "finite" in bad.message
 
-    picture = probe.wait_for_message(OccupancyGrid, "density_grid/occupancy")
-    assert max(picture.data) == 100 and picture.info.width == by_class[5.0].cols
+    # The costmap: the largest class, 0 where its ships sailed most, 100 where none sailed.
+    costmap = probe.wait_for_message(OccupancyGrid, "density_grid/costmap")
+    deep = by_class[5.0]
+    cost = np.asarray(costmap.data).reshape(deep.rows, deep.cols)
+    density = np.asarray(deep.values).reshape(deep.rows, deep.cols)
+    assert (costmap.info.width, costmap.info.height) == (deep.cols, deep.rows)
+    assert cost.flat[np.argmax(density)] == 0 and (cost[density == 0.0] == 100).all()
+    assert (density == 0.0).any() and cost.min() == 0 and cost.max() == 100
+    # x = east, y = north: the grid's first cell centre half a cell in from the map's origin corner.
+    assert math.isclose(costmap.info.origin.position.x + costmap.info.resolution / 2, deep.east0)
+    assert math.isclose(costmap.info.origin.position.y + costmap.info.resolution / 2, deep.north0)
     assert node.alive, node.output()
 
 
-def test_bad_input_is_reported_and_the_node_stays_up(launch, probe, tmp_path):
+def test_bad_input_fails_configure_and_bad_parameters_are_refused(launch, probe, tmp_path):
     node = launch(
         "garrt_planner",
         "density_node",
@@ -82,14 +92,45 @@ def test_bad_input_is_reported_and_the_node_stays_up(launch, probe, tmp_path):
             "bbox": KATTEGAT,
             "cache_dir": str(tmp_path / "cache"),
         },
+        activate=False,
     )
+    assert not change_state(probe, "density_node", "configure")
     error = _status(probe, lambda s: s.level == DiagnosticStatus.ERROR)
-    assert "missing.nmea" in error.message
-    reply = probe.call(GetDensityGrid, "get_density_grid", GetDensityGrid.Request(min_draught=5.0))
-    assert not reply.success and "no density grid" in reply.message
+    assert error.message.startswith("configure failed") and "missing.nmea" in error.message
+    assert lifecycle_state(probe, "density_node") == "unconfigured"
 
     garbage = tmp_path / "garbage.nmea"
     garbage.write_text("!AIVDM,1,1,,A,garbage*00\nnot ais at all\n")
     assert set_parameters(probe, "density_node", ais_paths=[str(garbage)])[0].successful
+    assert not change_state(probe, "density_node", "configure")
     _status(probe, lambda s: s.level == DiagnosticStatus.ERROR and "no AIS positions" in s.message)
+
+    refusals = {
+        "bbox": [11.0, 57.45, 11.7],
+        "draught_classes": [float(d) for d in range(17)],  # at most 16 classes
+        "resolution_m": 0.5,
+        "sog_max_kn": 200.0,
+        "costmap_draught_m": -1.0,
+        "frame_id": "odom",
+    }
+    for name, value in refusals.items():
+        (result,) = set_parameters(probe, "density_node", **{name: value})
+        assert not result.successful and name in result.reason, (name, result.reason)
+    (wrong_type,) = set_parameters(probe, "density_node", bandwidth_m=300)  # an integer for a double
+    assert not wrong_type.successful and "type" in wrong_type.reason.lower()
     assert node.alive, node.output()
+
+
+def test_an_inactive_node_does_not_serve(launch, probe, tmp_path):
+    from garrt_planner.density.grid import DensityGrid as Grid
+
+    grid_path = tmp_path / "grid.npz"
+    Grid(55.5, 10.5, 0.0, 0.0, 50.0, np.ones((4, 5), np.float32), 200.0, 200.0, 8.0, 10).save_npz(grid_path)
+    launch("garrt_planner", "density_node", parameters={"grid_paths": [str(grid_path)]})
+    reply = probe.call(GetDensityGrid, "get_density_grid", GetDensityGrid.Request(min_draught=9.0))
+    assert reply.success and reply.grid.min_draught == 8.0 and reply.grid.cols == 5
+    assert change_state(probe, "density_node", "deactivate")
+    reply = probe.call(GetDensityGrid, "get_density_grid", GetDensityGrid.Request(min_draught=9.0))
+    assert not reply.success and "not active" in reply.message
+    assert change_state(probe, "density_node", "cleanup")
+    probe.spin_until(lambda: not probe.node.count_publishers("density_grid"), 15, "the grid publisher gone")
