@@ -27,7 +27,12 @@ def test_every_transition_and_a_late_subscriber_gets_the_area(launch, probe):
     node = launch(
         "garrt_enc",
         "enc_map_node",
-        parameters={"chart_paths": [str(cell)], "draught_m": 5.0, "geofilter": GEOFILTER, "frame_id": "chart"},
+        parameters={
+            "chart_paths": [str(cell)],
+            "draught_m": 5.0,
+            "geofilter": GEOFILTER,
+            "frame_id": "chart",
+        },
         activate=False,
     )
     assert lifecycle_state(probe, "enc_map_node") == "unconfigured"
@@ -100,7 +105,10 @@ def test_a_bad_chart_fails_configure_with_the_reason(launch, probe, tmp_path):
     not_a_chart = tmp_path / "garbage.000"
     not_a_chart.write_bytes(b"\x00\x17 this is not an ISO 8211 file" * 50)
     node = launch(
-        "garrt_enc", "enc_map_node", parameters={"chart_paths": [str(tmp_path / "missing.000")]}, activate=False
+        "garrt_enc",
+        "enc_map_node",
+        parameters={"chart_paths": [str(tmp_path / "missing.000")]},
+        activate=False,
     )
     assert not change_state(probe, "enc_map_node", "configure")
     error = _diagnostic(probe, lambda s: s.level == DiagnosticStatus.ERROR)
@@ -120,7 +128,9 @@ def test_a_bad_chart_fails_configure_with_the_reason(launch, probe, tmp_path):
 
     # Good settings: it configures and activates, and a bad run-time change keeps the last good area.
     assert set_parameters(probe, "enc_map_node", geofilter=GEOFILTER)[0].successful
-    assert change_state(probe, "enc_map_node", "configure") and change_state(probe, "enc_map_node", "activate")
+    assert change_state(probe, "enc_map_node", "configure") and change_state(
+        probe, "enc_map_node", "activate"
+    )
     area = probe.wait_for_message(NavigableArea, "navigable_area")
     assert area.area > 0
     assert set_parameters(probe, "enc_map_node", chart_paths=[str(not_a_chart)])[0].successful

@@ -12,7 +12,14 @@ from ros_harness import REPO
 
 pytestmark = pytest.mark.integration
 
-EXPECTED_NODES = {"enc_map_node", "density_node", "planner_node", "traffic_node", "own_ship_node"}
+EXPECTED_NODES = {
+    "enc_map_node",
+    "density_node",
+    "planner_node",
+    "lifecycle_manager",
+    "traffic_node",
+    "own_ship_node",
+}
 
 
 def _sim(scenario: str, out, rate: float, timeout_s: float) -> subprocess.CompletedProcess:

@@ -6,7 +6,9 @@ grid fixes it), otherwise the midpoint of the own ship's start and the goal. The
 traffic run on the simulated clock (use_sim_time) that own_ship_node publishes at `rate` simulated
 seconds per wall second from `start_s` (the chart and density nodes publish once, on wall time); traffic_node's scenario time 0 is `start_s` too, so the own ship and the
 targets start together whatever the processes' start-up order. The managed nodes (MANAGED_NODES)
-are brought up by the lifecycle manager; the traffic and the own ship start once they are active.
+are brought up by the lifecycle manager, which configures them all before it activates any; the
+traffic and the own ship take their map frame from the first navigable area (published on
+activation), and the simulated clock starts only then.
 A synthetic chart without a density section gets its historical AIS traffic generated
 (garrt_ais_sim.historical_traffic) into the output directory, for the density term.
 """
@@ -240,15 +242,15 @@ def make_setup(
     nodes.append(NodeLaunch("garrt_planner", "planner_node", {**sim_time, **planner_parameters(scenario)}))
     nodes.append(lifecycle_manager(nodes))
     # traffic_node reads the raw target list of the file, routes included
+    # The simulators get no origin: they wait for the navigable area and take its frame (the same).
     traffic = {
         **sim_time,
-        **origin,
         "scenario_path": str(scenario.path.resolve()),
         "start_time_s": start_s,
         "seed": 1,
     }
     clock = {"publish_clock": True, "clock_rate": rate, "clock_start_s": start_s}
-    own_ship = {**origin, **own_ship_parameters(scenario, route, arrival), **clock}
+    own_ship = {**own_ship_parameters(scenario, route, arrival), **clock}
     simulators = [
         NodeLaunch("garrt_ais_sim", "traffic_node", traffic),
         NodeLaunch("garrt_ais_sim", "own_ship_node", own_ship),
