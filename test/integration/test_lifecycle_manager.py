@@ -1,0 +1,63 @@
+"""The lifecycle manager as a real process: autostart brings managed nodes up in order, a node that
+refuses to configure stops the bring-up with its name, and the manager says so."""
+
+from __future__ import annotations
+
+import pytest
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
+from std_srvs.srv import Trigger
+
+from garrt_msgs.msg import NavigableArea
+from garrt_msgs.srv import ManageLifecycleNodes
+from ros_harness import LATCHED, lifecycle_state
+
+pytestmark = pytest.mark.integration
+
+
+def _status(probe, accept) -> DiagnosticStatus:
+    array = probe.wait_for_message(
+        DiagnosticArray,
+        "/diagnostics",
+        qos=10,
+        timeout_s=60,
+        accept=lambda a: any(accept(s) for s in a.status),
+    )
+    return next(s for s in array.status if accept(s))
+
+
+def test_autostart_then_reset_and_startup_again(launch, probe):
+    launch("garrt_enc", "enc_map_node", parameters={"synthetic": True}, activate=False)
+    launch(
+        "garrt_planner", "lifecycle_manager", parameters={"node_names": ["enc_map_node"], "autostart": True}
+    )
+    area = probe.wait_for_message(NavigableArea, "navigable_area", qos=LATCHED, timeout_s=60)
+    assert area.area > 0 and lifecycle_state(probe, "enc_map_node") == "active"
+    assert probe.call(Trigger, "/lifecycle_manager/is_active", Trigger.Request()).success
+
+    reset = probe.call(ManageLifecycleNodes, "/lifecycle_manager/manage_nodes",
+                       ManageLifecycleNodes.Request(command=ManageLifecycleNodes.Request.RESET), timeout_s=60)  # fmt: skip
+    assert reset.success and lifecycle_state(probe, "enc_map_node") == "unconfigured"
+    assert not probe.call(Trigger, "/lifecycle_manager/is_active", Trigger.Request()).success
+    startup = probe.call(ManageLifecycleNodes, "/lifecycle_manager/manage_nodes",
+                         ManageLifecycleNodes.Request(command=ManageLifecycleNodes.Request.STARTUP), timeout_s=60)  # fmt: skip
+    assert startup.success and lifecycle_state(probe, "enc_map_node") == "active"
+
+
+def test_a_node_refusing_to_configure_stops_the_bring_up(launch, probe, tmp_path):
+    launch(
+        "garrt_enc",
+        "enc_map_node",
+        parameters={"chart_paths": [str(tmp_path / "missing.000")]},
+        activate=False,
+    )
+    launch(
+        "garrt_planner", "lifecycle_manager", parameters={"node_names": ["enc_map_node"], "autostart": True}
+    )
+    manager = _status(
+        probe, lambda s: s.name.startswith("lifecycle_manager") and s.level == DiagnosticStatus.ERROR
+    )
+    assert "enc_map_node refused to configure" in manager.message
+    node = _status(probe, lambda s: s.name.startswith("enc_map_node") and s.level == DiagnosticStatus.ERROR)
+    assert "missing.000" in node.message
+    assert lifecycle_state(probe, "enc_map_node") == "unconfigured"
+    assert not probe.call(Trigger, "/lifecycle_manager/is_active", Trigger.Request()).success
