@@ -268,6 +268,7 @@ def test_density_node_survives_request_fuzzing(launch, probe, tmp_path):
 def test_enc_map_node_survives_parameter_fuzzing(launch, probe):
     scenario = load()
     from garrt_planner.bridge.suite_setup import enc_map_parameters
+    from garrt_planner.planning.scenario import chart_paths
 
     chart = launch("garrt_enc", "enc_map_node", parameters=enc_map_parameters(scenario))
     first = probe.wait_for_message(NavigableArea, "navigable_area", timeout_s=60)
@@ -275,7 +276,7 @@ def test_enc_map_node_survives_parameter_fuzzing(launch, probe):
     values = {
         **{name: floats for name in names},
         "geofilter": st.lists(st.one_of(floats, st.floats(10.3, 10.7), st.floats(55.4, 55.6)), max_size=5),
-        "chart_paths": st.lists(st.one_of(st.text(max_size=20), st.just(str(enc_map_parameters(scenario)["chart_paths"][0]))), max_size=2),
+        "chart_paths": st.lists(st.one_of(st.text(max_size=20), st.just(str(chart_paths(scenario)[0]))), max_size=2),
         "synthetic": st.booleans(),
     }  # fmt: skip
     counts = {"set_parameters": 0}
