@@ -11,6 +11,7 @@ from geometry_msgs.msg import Point
 from std_msgs.msg import ColorRGBA
 from visualization_msgs.msg import Marker, MarkerArray
 
+from garrt_enc.local_frame import MAP_FRAME_ID
 from garrt_enc.navigable_area import NavigableArea
 from garrt_enc.triangulation import polygons_of
 
@@ -24,7 +25,7 @@ def _points(xy: np.ndarray) -> list[Point]:
     return [Point(x=float(x), y=float(y), z=0.0) for x, y in xy]
 
 
-def area_markers(area: NavigableArea, stamp) -> MarkerArray:
+def area_markers(area: NavigableArea, stamp, frame_id: str = MAP_FRAME_ID) -> MarkerArray:
     surface = Marker(ns="navigable_area", id=0, type=Marker.TRIANGLE_LIST, action=Marker.ADD, color=WATER)
     surface.scale.x = surface.scale.y = surface.scale.z = 1.0
     surface.points = _points(area.vertices[area.triangles.ravel()])
@@ -41,7 +42,7 @@ def area_markers(area: NavigableArea, stamp) -> MarkerArray:
     terms.text = area.under_keel or f"charted depth >= {area.draught_m + area.clearance_m:g} m"
     east_min, _, _, north_max = area.geometry.bounds if not area.geometry.is_empty else (0.0, 0.0, 0.0, 0.0)
     for marker in (surface, boundary, terms):
-        marker.header.frame_id = "map"
+        marker.header.frame_id = frame_id
         marker.header.stamp = stamp
         marker.pose.orientation.w = 1.0
     terms.pose.position.x, terms.pose.position.y = float(east_min), float(north_max + TEXT_HEIGHT_M)

@@ -62,6 +62,8 @@ UNDER_KEEL_TERMS: dict[str, tuple[str, float | None, float | None]] = {
     ),
 }
 
+UNDER_KEEL_CHOICES = {"squat_water": tuple(BARRASS_K), "unassessed_survey": tuple(UNASSESSED_POLICIES)}
+
 
 @dataclass(frozen=True)
 class UnderKeelClearance:
