@@ -75,7 +75,7 @@ def test_every_transition_and_a_late_subscriber_gets_the_area(launch, probe):
     probe.spin_until(lambda: bool(received), 15, "the latched area")  # the last one, from history
     count = len(received)
     assert set_parameters(probe, "enc_map_node", draught_m=7.0)[0].successful
-    _diagnostic(probe, lambda s: s.name.startswith("enc_map_node") and "draught 7 m" in s.message)
+    _diagnostic(probe, lambda s: s.name.startswith("enc_map_node") and "draught 7 +" in s.message)
     probe.executor.spin_once(timeout_sec=0.5)
     assert len(received) == count and all(m.draught == 9.5 for m in received)
     assert change_state(probe, "enc_map_node", "activate")

@@ -300,6 +300,7 @@ def test_enc_map_node_survives_parameter_fuzzing(launch, probe):
 
     restore = [Parameter(k, value=v) for k, v in enc_map_parameters(scenario).items()]
     restore += [Parameter("synthetic", value=False), Parameter("hazard_buffer_m", value=20.0),
+                Parameter("chart_paths", value=[str(p) for p in chart_paths(scenario)]),  # the fuzz set them
                 Parameter("geofilter", Parameter.Type.DOUBLE_ARRAY, []),
                 Parameter("origin_lat", value=first.origin_latitude),  # NaN ("the centre") is refused
                 Parameter("origin_lon", value=first.origin_longitude)]  # fmt: skip
@@ -309,7 +310,9 @@ def test_enc_map_node_survives_parameter_fuzzing(launch, probe):
     stamp = probe.node.get_clock().now().nanoseconds
     again = probe.wait_for_message(
         NavigableArea, "navigable_area", timeout_s=60,
-        accept=lambda m: m.header.stamp.sec * 10**9 + m.header.stamp.nanosec > stamp,
+        # a rebuild of the fuzz's settings may still come out after the restore was asked for
+        accept=lambda m: m.header.stamp.sec * 10**9 + m.header.stamp.nanosec > stamp
+        and (m.draught, m.clearance, m.under_keel) == (first.draught, first.clearance, first.under_keel),
     )  # fmt: skip
     assert again.area == pytest.approx(first.area, rel=1e-9)
     assert chart.alive, chart.output()

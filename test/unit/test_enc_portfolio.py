@@ -227,10 +227,12 @@ def test_an_exchange_set_with_missing_files_is_refused(cell, tmp_path):
         read_charts(tmp_path / "ENC_ROOT")
 
 
-def test_a_folder_without_cells_is_refused(tmp_path):
+def test_a_folder_without_cells_and_an_empty_path_are_refused(tmp_path):
     (tmp_path / "notes.txt").write_text("no charts here")
     with pytest.raises(InputError, match="a folder without S-57 cells"):
         read_charts(tmp_path)
+    with pytest.raises(InputError, match="an empty chart path"):
+        read_charts(["", tmp_path])
 
 
 def test_a_gap_in_the_update_files_is_a_warning(cell, tmp_path):

@@ -26,7 +26,10 @@ _FORMAT_ITEM = re.compile(r"^(\d*)([AIRSCB]|b\d\d)(?:\((\d+)\))?$")
 def expand_chart_paths(paths: list[str | Path]) -> list[Path]:
     """Chart files for the given paths: files as given, folders and exchange sets by their cells."""
     charts: list[Path] = []
-    for path in map(Path, paths):
+    for given in paths:
+        if not str(given).strip():  # Path("") is the working directory: never search it unasked
+            raise InputError("an empty chart path")
+        path = Path(given)
         if path.is_dir():
             catalogue = _catalogue_in(path)
             if catalogue is not None:
