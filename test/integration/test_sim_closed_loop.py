@@ -58,6 +58,9 @@ def test_demo_reaches_the_goal_clear_of_shoals_and_the_target_domain(tmp_path):
     # Never in water shallower than draught + clearance by the raw chart, never on land or off the chart.
     depth = report["depth"]
     assert depth["ok"] and depth["min_depth_under_keel_m"] >= depth["required_under_keel_m"] == 0.5
+    clearance = report["clearance"]
+    assert clearance["hull_in_safe_water"]
+    assert clearance["min_distance_to_unsafe_water_m"] >= clearance["half_beam_m"] > 0.0
     assert (
         depth["points_on_land"] == depth["uncharted_points"] == depth["points_shallower_than_required"] == 0
     )
@@ -101,6 +104,10 @@ def test_chesapeake_encounters_in_closed_loop(name, tmp_path):
     depth = report["depth"]
     assert depth["ok"] and depth["points_shallower_than_required"] == depth["points_on_land"] == 0
     assert depth["min_depth_under_keel_m"] >= depth["required_under_keel_m"]
+    # the hull (half the beam each side of the track) never over unsafe water of the raw chart
+    clearance = report["clearance"]
+    assert clearance["hull_in_safe_water"]
+    assert clearance["min_distance_to_unsafe_water_m"] >= clearance["half_beam_m"] > 0.0
     (target,) = report["targets"]
     assert not target["entered_domain"] and target["domain_ratio_min"] > 1.0, target
     assert report["plans_by_status"].get("SUCCESS", 0) >= 1

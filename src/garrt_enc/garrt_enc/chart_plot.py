@@ -46,6 +46,15 @@ def polygon_path(geometry: BaseGeometry) -> MplPath:
     return MplPath.make_compound_path(*paths) if paths else MplPath(np.zeros((0, 2)))
 
 
+def ship_marker(course: float) -> MplPath:
+    """A marker shaped like a hull seen from above, its bow pointing along `course` (radians clockwise
+    from north, in an axes of east right and north up)."""
+    outline = np.array([[0.0, 1.0], [0.45, 0.35], [0.45, -1.0], [-0.45, -1.0], [-0.45, 0.35], [0.0, 1.0]])
+    c, s = np.cos(course), np.sin(course)
+    rotated = outline @ np.array([[c, -s], [s, c]])  # (starboard, ahead) -> (east, north)
+    return MplPath(rotated, closed=True)
+
+
 def format_axes_km(ax: plt.Axes) -> None:
     """Equal aspect, tick labels in km, axis labels with units (the data stay in metres)."""
     km = FuncFormatter(lambda value, _: f"{value / 1000:g}")

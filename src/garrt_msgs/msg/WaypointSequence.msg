@@ -23,7 +23,16 @@ uint8 OVERTAKEN=5             # rule 13, the target overtaking own ship (own shi
 uint8 encounter               # the encounter that triggered the plan
 uint32 target_mmsi            # MMSI of that target (0 when none)
 
+# The track to sail (the contract with the track controller): from waypoints[0], the own ship's
+# position when the plan was made, along its course then, through each inner waypoint W_i by the fillet
+# of the corner: the turn starts when the ship is W_i.acceptance_radius short of W_i along the incoming
+# leg (the wheel-over point), turns at turning_radius onto the outgoing leg and ends as far past W_i,
+# so acceptance_radius = turning_radius * tan(|course change| / 2) and consecutive wheel-over points
+# never overlap. The planner checked that track, with lateral_margin to each side (half the beam plus
+# the cross-track allowance of the controller), against the navigable area and the targets.
 Waypoint[] waypoints          # first: own ship position; last: the goal
+float64 turning_radius        # [m] of the track's turns (0 or NaN: no plan)
+float64 lateral_margin        # [m] kept clear of unsafe water on each side of the track
 float64 cost                  # [-] w1 * integral(1 - F) ds + w2 * length, as the planner used it
 float64 length                # [m] path length
 float64 planning_time         # [s] wall time spent planning

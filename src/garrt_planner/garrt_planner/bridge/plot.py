@@ -14,13 +14,15 @@ import numpy as np  # noqa: E402
 from matplotlib.colors import Normalize  # noqa: E402
 from matplotlib.patches import PathPatch  # noqa: E402
 
-from garrt_enc.chart_plot import draw_depth_areas, draw_land, format_axes_km, polygon_path  # noqa: E402
+from garrt_ais_sim.track_geometry import sample_track, waypoint_track  # noqa: E402
+from garrt_enc.chart_plot import draw_depth_areas, draw_land, format_axes_km, polygon_path, ship_marker  # noqa: E402
 from garrt_enc.chart_reader import ChartData  # noqa: E402
 from garrt_planner.bridge.record import SimRecord, target_pass  # noqa: E402
 from garrt_planner.bridge.suite_setup import SimSetup  # noqa: E402
 from garrt_planner.encounter.target_domain import domain_polygon  # noqa: E402
 
 MARGIN_M = 1000.0  # around the tracks and the goal
+PLAN_SPACING_M = 10.0  # points along each drawn planned track
 DENSITY_LEVELS = (0.1, 0.3, 0.5, 0.7, 0.9)  # contours of F drawn
 DEPTH_COLOUR_STRETCH = 2.5
 FIGURE_SIDE_IN = 10.0
@@ -66,8 +68,9 @@ def plot_simulation(path: Path, record: SimRecord, setup: SimSetup, chart: Chart
     plans = [p for p in record.plans if len(p.waypoints)]
     for i, plan in enumerate(plans):
         shade = 0.25 + 0.75 * (i + 1) / len(plans)
-        ax.plot(plan.waypoints[:, 1], plan.waypoints[:, 0], "-", color=(0.1, 0.5, 0.1, shade), lw=0.9,
-                label=f"plans ({len(plans)})" if i == len(plans) - 1 else None)  # fmt: skip
+        planned, _ = sample_track(waypoint_track(plan.waypoints), PLAN_SPACING_M)  # the track of the contract
+        ax.plot(planned[:, 1], planned[:, 0], "-", color=(0.1, 0.5, 0.1, shade), lw=0.9,
+                label=f"planned tracks ({len(plans)})" if i == len(plans) - 1 else None)  # fmt: skip
     for i, (mmsi, track) in enumerate(sorted(record.targets.items())):
         colour = f"C{(i + 1) % 10}"
         ax.plot(track[:, 2], track[:, 1], ":", color=colour, lw=1.2)
@@ -78,23 +81,33 @@ def plot_simulation(path: Path, record: SimRecord, setup: SimSetup, chart: Chart
             ax.fill(ring[:, 0], ring[:, 1], color=colour, alpha=0.3)
             ax.plot(*passed.own_at_domain, "o", color=colour, ms=4)
             label += (
-                f" (start: diamond): CPA {passed.min_distance_m:.0f} m at {passed.t_cpa_s:.0f} s;\n"
+                f" (start): CPA {passed.min_distance_m:.0f} m at {passed.t_cpa_s:.0f} s;\n"
                 f"domain at {passed.t_domain_s:.0f} s, nearest to it: scaled distance "
                 f"{passed.domain_ratio_min:.2f} (< 1 inside)"
             )
-        ax.plot(track[0, 2], track[0, 1], "D", color=colour, ms=6, label=label)
+        ax.plot(
+            track[0, 2],
+            track[0, 1],
+            marker=ship_marker(track[0, 3]),
+            color=colour,
+            ms=10,
+            ls="none",
+            label=label,
+        )
     if len(record.own):
         ax.plot(record.own[:, 2], record.own[:, 1], "-", color="k", lw=1.6, label="own track")
-        ax.plot(record.own[0, 2], record.own[0, 1], "s", color="C0", ms=8, label="own ship start")
+        ax.plot(record.own[0, 2], record.own[0, 1], marker=ship_marker(record.own[0, 3]), color="C0", ms=11,
+                ls="none", label="own ship start")  # fmt: skip
     ax.plot(*setup.goal_local, "*", color="C2", ms=14, label="goal")
     ax.set_xlim(x0, x1)
     ax.set_ylim(y0, y1)
     format_axes_km(ax)
-    depth = summary.get("depth") or {}
-    keel = depth.get("min_depth_under_keel_m")
+    depth, clearance = summary.get("depth") or {}, summary.get("clearance") or {}
+    keel, unsafe = depth.get("min_depth_under_keel_m"), clearance.get("min_distance_to_unsafe_water_m")
     ax.set_title(
         f"{setup.scenario.name}: {'goal reached' if summary['reached_goal'] else record.stop_reason}"
-        + (f", min depth under keel {keel:.1f} m" if keel is not None else ""),
+        + (f", min depth under keel {keel:.1f} m" if keel is not None else "")
+        + (f", closest to unsafe water {unsafe:.0f} m" if unsafe is not None else ""),
         fontsize=10,
     )
     ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.1), ncol=2, fontsize=7, frameon=False)

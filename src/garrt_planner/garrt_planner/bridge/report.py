@@ -22,13 +22,15 @@ from pathlib import Path
 import numpy as np
 import shapely
 
+from garrt_enc.area_builder import build_navigable_area
 from garrt_enc.chart_reader import ChartData
 from garrt_planner.bridge.plot import plot_simulation
 from garrt_planner.bridge.record import SimRecord, target_pass, target_states_at, unique_by_time
 from garrt_planner.bridge.suite_setup import SimSetup
 from garrt_planner.encounter.colregs import GIVE_WAY, assess
-from garrt_planner.encounter.kinematics import OwnShip, Vessel
+from garrt_planner.encounter.kinematics import OwnShip, Vessel, default_beam
 from garrt_planner.encounter.target_domain import domain_semi_axes
+from garrt_planner.planning.verify import check_water
 
 RISK_SAMPLE_PERIOD_S = 1.0  # the encounter is assessed at this spacing of the own track
 # A target's first recorded state can come a reporting period after the own ship's first one (the
@@ -71,6 +73,26 @@ def depth_along(own: np.ndarray, chart: ChartData, setup: SimSetup) -> dict:
         "points_shallower_than_required": int((depth[charted] < required).sum()),
         "min_distance_to_dangerous_hazard_m": hazard_m,
         "ok": bool(charted.all() and not on_land.any() and shallowest >= required),
+    }
+
+
+def clearance_along(own: np.ndarray, chart: ChartData, setup: SimSetup) -> dict:
+    """How far the own ship's track kept from unsafe water of the UNSIMPLIFIED chart (the water at
+    least draught + clearance deep, as the planner's rule defines it), centreline and hull edge."""
+    scenario = setup.scenario
+    beam = (
+        scenario.own_ship.beam_m
+        if scenario.own_ship.beam_m is not None
+        else default_beam(scenario.own_ship.length_m)
+    )
+    area, _ = build_navigable_area(chart, scenario.own_ship.draught_m, scenario.chart["clearance_m"],
+                                   scenario.chart.get("geofilter"), 0.0, origin=setup.frame)  # fmt: skip
+    check = check_water(own[:, [2, 1]], area.geometry, 0.5 * beam)
+    return {
+        "min_distance_to_unsafe_water_m": check.min_clearance_m + 0.5 * beam,
+        "half_beam_m": 0.5 * beam,
+        "hull_min_clearance_m": check.min_clearance_m,
+        "hull_in_safe_water": not check.violations,
     }
 
 
@@ -153,6 +175,7 @@ def summarise(record: SimRecord, setup: SimSetup, chart: ChartData) -> dict:
         ],
         "entered_any_domain": any(p.entered_domain for p in passes),
         "depth": depth_along(own, chart, setup) if len(own) else None,
+        "clearance": clearance_along(own, chart, setup) if len(own) > 1 else None,
         "first_risk": risk,
         "first_evasive_plan_s": evasive[0].t - setup.start_s if evasive else None,
         "risk_to_plan_s": latency,

@@ -22,11 +22,14 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from garrt_ais_sim.ais_records import KNOT_M_S
 from garrt_ais_sim.own_ship_simulation import LOOKAHEAD_LENGTHS
 from garrt_enc.errors import InputError
 from garrt_enc.local_frame import LocalFrame
+from garrt_planner.encounter.kinematics import default_yaw_time_constant
 from garrt_planner.planning.scenario import (
     DENSITY_PAD_BANDWIDTHS,
+    GeoVessel,
     Scenario,
     chart_paths,
     density_origin,
@@ -174,6 +177,13 @@ def planner_parameters(scenario: Scenario) -> dict[str, Any]:
     }
 
 
+def yaw_time_constant(own: GeoVessel) -> float:
+    """The own ship's Nomoto T: the scenario's, or the planner's default for its length and speed."""
+    if own.yaw_time_constant_s is not None:
+        return own.yaw_time_constant_s
+    return default_yaw_time_constant(own.length_m, own.speed_kn * KNOT_M_S)
+
+
 def own_ship_parameters(scenario: Scenario, route: list[tuple[float, float]]) -> dict[str, Any]:
     """own_ship_node's parameters: the ship model, its controller and the route it sails back to."""
     own = scenario.own_ship
@@ -186,7 +196,7 @@ def own_ship_parameters(scenario: Scenario, route: list[tuple[float, float]]) ->
         "draught_m": own.draught_m,
         "turning_radius_m": own.turning_radius_m,
         "beam_m": float(own.beam_m) if own.beam_m is not None else math.nan,
-        "nomoto_time_constant_s": own.yaw_time_constant_s,
+        "nomoto_time_constant_s": yaw_time_constant(own),
         "lookahead_m": LOOKAHEAD_LENGTHS * own.length_m,
         "nominal_route_latlon": [float(v) for point in route for v in point],
     }

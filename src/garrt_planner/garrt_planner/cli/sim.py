@@ -89,7 +89,7 @@ def run(args: argparse.Namespace) -> int:
     record = run_simulation(setup, out.resolve() / RUN_DIR)
     progress("writing the report")
     summary = write_report(record, setup, chart, out)
-    depth = summary["depth"] or {}
+    depth, clearance = summary["depth"] or {}, summary["clearance"] or {}
     closest = (
         ", ".join(f"{t['mmsi']}: {t['min_distance_m']:.0f} m" for t in summary["targets"]) or "no targets"
     )
@@ -97,8 +97,11 @@ def run(args: argparse.Namespace) -> int:
         f"{'goal reached' if summary['reached_goal'] else 'goal NOT reached'} ({summary['stop_reason']}); "
         f"closest approach {closest}; domain entered: {'yes' if summary['entered_any_domain'] else 'no'}; "
         f"min depth under keel {depth.get('min_depth_under_keel_m', math.nan):.1f} m; "
+        f"closest to unsafe water {clearance.get('min_distance_to_unsafe_water_m', math.nan):.0f} m "
+        f"(half beam {clearance.get('half_beam_m', math.nan):.0f} m); "
         f"{summary['simulated_s']:.0f} s simulated in {summary['wall_s']:.0f} s"
     )
     print(f"report: {out / 'report.json'} and {out / 'report.png'}")
-    safe = summary["reached_goal"] and not summary["entered_any_domain"] and depth.get("ok", False)
+    safe = (summary["reached_goal"] and not summary["entered_any_domain"] and depth.get("ok", False)
+            and clearance.get("hull_in_safe_water", False))  # fmt: skip
     return 0 if safe else 1

@@ -46,6 +46,8 @@ def _figures(check) -> str:
     out = ""
     if math.isfinite(check.min_clearance_m):
         out += f"; the planned hull keeps {check.min_clearance_m:.1f} m from unsafe water at the least"
+    if math.isfinite(check.min_depth_under_keel_m):
+        out += f", {check.min_depth_under_keel_m:.1f} m under the keel"
     if check.simulated is not None:
         out += (f"; the simulated hull {check.simulated.min_clearance_m:.1f} m, its track at most "
                 f"{check.simulated.max_deviation_m:.1f} m from the planned one")  # fmt: skip

@@ -48,9 +48,16 @@ def default_beam(length_m: float) -> float:
     return length_m / LENGTH_BEAM_RATIO
 
 
-# A ship's yaw rate builds up over its Nomoto time constant T after the rudder is put over: tens of
-# seconds for a large merchant ship (Fossen 2011, Handbook of Marine Craft Hydrodynamics, ch. 7).
-DEFAULT_YAW_TIME_CONSTANT_S = 20.0
+# A ship's yaw rate builds up over its Nomoto time constant T after the rudder is put over. It scales
+# with the time the ship takes to sail its own length: T' = T U / L is of order 1 for merchant ships
+# (Fossen 2011, Handbook of Marine Craft Hydrodynamics and Motion Control, ch. 7); 0.7 gives 20 s for
+# a 180 m ship at 12 kn.
+NOMOTO_T_NONDIMENSIONAL = 0.7
+
+
+def default_yaw_time_constant(length_m: float, speed_m_s: float) -> float:
+    """The Nomoto T [s] assumed when a ship's own is not known: T' L / U."""
+    return NOMOTO_T_NONDIMENSIONAL * length_m / speed_m_s if speed_m_s > 0.0 else 0.0
 
 
 @dataclass(frozen=True)
@@ -60,17 +67,23 @@ class OwnShip(Vessel):
     draught: float = 0.0  # [m]
     turning_radius: float = 0.0  # [m]
     beam_m: float | None = None  # [m]; None: default_beam(length)
-    yaw_time_constant_s: float = DEFAULT_YAW_TIME_CONSTANT_S  # [s] Nomoto T
+    yaw_time_constant_s: float | None = None  # [s] Nomoto T; None: default_yaw_time_constant
 
     @property
     def beam(self) -> float:
         return default_beam(self.length) if self.beam_m is None else self.beam_m
 
     @property
+    def yaw_time_constant(self) -> float:
+        if self.yaw_time_constant_s is None:
+            return default_yaw_time_constant(self.length, self.speed)
+        return self.yaw_time_constant_s
+
+    @property
     def reaction_distance(self) -> float:
         """How far the ship sails on before a turn ordered now takes effect: U T (its yaw rate lags a
         rudder order by T), where a planned track may begin to turn."""
-        return self.speed * self.yaw_time_constant_s if self.turning_radius > 0.0 else 0.0
+        return self.speed * self.yaw_time_constant if self.turning_radius > 0.0 else 0.0
 
 
 def cpa_tcpa(own: Vessel, target: Vessel) -> tuple[float, float]:

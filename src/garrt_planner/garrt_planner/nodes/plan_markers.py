@@ -13,6 +13,7 @@ from visualization_msgs.msg import Marker, MarkerArray
 from garrt_planner.encounter.kinematics import Vessel
 from garrt_planner.encounter.target_domain import domain_polygon
 from garrt_planner.planning.planner import PlanResult
+from garrt_planner.planning.track import track_polyline
 
 PATH = ColorRGBA(r=0.9, g=0.2, b=0.1, a=1.0)
 ACCEPTANCE = ColorRGBA(r=0.9, g=0.6, b=0.1, a=0.8)
@@ -40,9 +41,9 @@ def _circle(east: float, north: float, radius: float, vertices: int = 36) -> np.
 
 def plan_markers(result: PlanResult, targets: list[Vessel], stamp, with_tree: bool = False) -> MarkerArray:
     markers = [Marker(action=Marker.DELETEALL)]
-    if result.points is not None and len(result.points) >= 2:
+    if result.track is not None:  # the track the ship sails, turns included
         path = _marker("plan/path", 0, Marker.LINE_STRIP, PATH, 8.0, stamp)
-        path.points = _points(result.points)
+        path.points = _points(track_polyline(result.track))
         markers.append(path)
         for k, waypoint in enumerate(result.waypoints):
             circle = _marker("plan/acceptance", k, Marker.LINE_STRIP, ACCEPTANCE, 3.0, stamp)

@@ -37,6 +37,8 @@ def waypoint_sequence(result: PlanResult, stamp=None) -> WaypointSequence:
         Waypoint(north=float(w.north), east=float(w.east), acceptance_radius=float(w.acceptance_radius))
         for w in result.waypoints
     ]
+    msg.turning_radius = float(result.turning_radius_m) if math.isfinite(result.turning_radius_m) else 0.0
+    msg.lateral_margin = float(result.lateral_margin_m) if math.isfinite(result.lateral_margin_m) else 0.0
     msg.cost = float(result.cost) if math.isfinite(result.cost) else 0.0
     msg.length = float(result.length_m) if math.isfinite(result.length_m) else 0.0
     msg.planning_time = float(result.planning_time_s)

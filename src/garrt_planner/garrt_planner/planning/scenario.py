@@ -20,11 +20,12 @@ from garrt_ais_sim.ais_records import KNOT_M_S
 from garrt_enc.errors import InputError
 from garrt_enc.local_frame import LocalFrame
 from garrt_enc.navigable_area import DEFAULT_CLEARANCE_M, NavigableArea
-from garrt_planner.encounter.kinematics import DEFAULT_YAW_TIME_CONSTANT_S, OwnShip, Vessel
+from garrt_planner.encounter.kinematics import OwnShip, Vessel
 from garrt_planner.planning.planner import PlannerParameters, PlanningProblem
 from garrt_planner.search.rrt_star import SearchParameters
 
 if TYPE_CHECKING:
+    from garrt_enc.chart_reader import ChartData
     from garrt_planner.density.grid import DensityGrid
 
 SYNTHETIC_CHARTS = ("strait",)
@@ -39,7 +40,7 @@ _OWN_SHIP = {
     "draught_m": ("number", True),
     "turning_radius_m": ("number", True),
     "beam_m": ("number", False),  # default: length / LENGTH_BEAM_RATIO (encounter/kinematics.py)
-    "yaw_time_constant_s": ("number", False),  # Nomoto T; default DEFAULT_YAW_TIME_CONSTANT_S
+    "yaw_time_constant_s": ("number", False),  # Nomoto T; default from the length and speed (kinematics.py)
 }
 _TARGET = {
     "mmsi": ("int", True),
@@ -108,7 +109,7 @@ class GeoVessel:
     draught_m: float = 0.0
     turning_radius_m: float = 0.0
     beam_m: float | None = None  # None: from the length
-    yaw_time_constant_s: float = DEFAULT_YAW_TIME_CONSTANT_S
+    yaw_time_constant_s: float | None = None  # None: from the length and speed
     route: tuple[tuple[float, float], ...] = ()  # (lat, lon) waypoints of a target, deg
 
     def in_frame(self, frame: LocalFrame) -> tuple[float, float, float, float]:
@@ -296,12 +297,24 @@ def chart_paths(scenario: Scenario) -> list[Path]:
     return list(scenario.chart["cells"])
 
 
-def load_area(scenario: Scenario, simplify: bool = True, origin: LocalFrame | None = None) -> NavigableArea:
-    """The navigable area for the own ship's draught + clearance (simplified unless told not to)."""
-    from garrt_enc.area_builder import build_navigable_area
+def load_chart(scenario: Scenario) -> ChartData:
+    """The scenario's chart layers."""
     from garrt_enc.chart_reader import read_charts
 
-    chart = read_charts(chart_paths(scenario))
+    return read_charts(chart_paths(scenario))
+
+
+def load_area(
+    scenario: Scenario,
+    simplify: bool = True,
+    origin: LocalFrame | None = None,
+    chart: ChartData | None = None,
+) -> NavigableArea:
+    """The navigable area for the own ship's draught + clearance (simplified unless told not to);
+    `chart`: the scenario's chart when already read."""
+    from garrt_enc.area_builder import build_navigable_area
+
+    chart = chart if chart is not None else load_chart(scenario)
     area, _ = build_navigable_area(
         chart,
         scenario.own_ship.draught_m,

@@ -112,3 +112,11 @@ def _chained(rows: np.ndarray, start: np.ndarray, course: float, radius: float) 
 def track_times(curves: Curves, speed: float) -> np.ndarray:
     """Time [s] at the start of each curve, sailed at constant speed from t = 0."""
     return np.concatenate([[0.0], np.cumsum(curves.length)[:-1]]) / speed
+
+
+def track_polyline(curves: Curves, chord_error_m: float = 1.0) -> np.ndarray:
+    """(m, 2) [east, north] points along a whole track, its turns within chord_error_m."""
+    points, _ = curves.points(chord_error_m)
+    flat = points.reshape(-1, 2)
+    keep = np.concatenate([[True], np.hypot(*np.diff(flat, axis=0).T) > ZERO_M])
+    return flat[keep]

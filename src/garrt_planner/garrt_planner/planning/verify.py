@@ -27,12 +27,14 @@ from shapely.geometry.base import BaseGeometry
 from garrt_ais_sim.own_ship_simulation import sail, simulated_ship
 from garrt_ais_sim.track_geometry import sample_track, waypoint_track
 from garrt_ais_sim.vessel_model import ShipState
-from garrt_enc.charted_depth import nearest_distances
+from garrt_enc.chart_reader import ChartData
+from garrt_enc.charted_depth import depths_at, nearest_distances
+from garrt_enc.local_frame import LocalFrame
 from garrt_enc.navigable_area import NavigableArea
 from garrt_planner.encounter.colregs import Encounter, assess
 from garrt_planner.encounter.kinematics import OwnShip, Vessel
 from garrt_planner.encounter.target_domain import DOMAIN_LENGTH_FACTOR, DOMAIN_WIDTH_FACTOR
-from garrt_planner.planning.scenario import Scenario, build_problem, load_area
+from garrt_planner.planning.scenario import Scenario, build_problem, load_area, load_chart
 from garrt_planner.search.motion_validator import default_cross_track_allowance
 
 TIME_STEP_S = 0.5  # own-ship position sampling for the target checks
@@ -61,6 +63,7 @@ class TrackCheck:
     violations: list[Violation] = field(default_factory=list)
     worst_excursion_m: float = -math.inf  # how far the hull's edge comes past the safe water (< 0: clear)
     min_clearance_m: float = math.inf  # least distance from the hull's edge to unsafe water
+    min_depth_under_keel_m: float = math.nan  # charted depth under the track minus the draught
     simulated: TrackCheck | None = None  # the simulated own ship's track, when asked for
     max_deviation_m: float = math.nan  # of the simulated track from the planned one
 
@@ -200,7 +203,7 @@ def check_simulated(
     """The simulated own ship (garrt_ais_sim) following the waypoints from its state at t = 0: its hull
     in the safe water, and its track within `allowance_m` of the planned one."""
     state = ShipState(own.north, own.east, own.course, own.speed)
-    ship = simulated_ship(state, own.length, max(own.turning_radius, 1.0), own.yaw_time_constant_s)
+    ship = simulated_ship(state, own.length, max(own.turning_radius, 1.0), own.yaw_time_constant)
     planned_ne, along = sample_track(waypoint_track(waypoints), TRACK_SPACING_M)
     limit_s = 2.0 * float(along[-1]) / own.speed + 600.0
     sailed = sail(ship, [tuple(w) for w in waypoints], TIME_STEP_S, limit_s)
@@ -217,6 +220,14 @@ def check_simulated(
             Violation("track", f"the simulated ship did not finish the plan in {limit_s:.0f} s")
         )
     return check
+
+
+def depth_under_keel(waypoints: np.ndarray, chart: ChartData, frame: LocalFrame, draught_m: float) -> float:
+    """The least charted depth along the track of the waypoints minus the draught (NaN where uncharted)."""
+    north_east, _ = sample_track(waypoint_track(waypoints), TRACK_SPACING_M)
+    lon, lat = frame.to_geodetic(north_east[:, 1], north_east[:, 0])
+    depth, _ = depths_at(chart, np.atleast_1d(lon), np.atleast_1d(lat))
+    return float(np.min(depth)) - draught_m if np.isfinite(depth).all() else math.nan
 
 
 def _plan_waypoints(plan: dict, frame) -> np.ndarray | list[Violation]:
@@ -248,7 +259,8 @@ def verify_plan(
         return TrackCheck(
             [Violation("plan", f"status {status} but {len(plan.get('waypoints') or [])} waypoint(s)")]
         )
-    area = area if area is not None else load_area(scenario, simplify=False)
+    chart = load_chart(scenario)
+    area = area if area is not None else load_area(scenario, simplify=False, chart=chart)
     waypoints = _plan_waypoints(plan, area.frame)
     if isinstance(waypoints, list):
         return TrackCheck(waypoints)
@@ -258,6 +270,7 @@ def verify_plan(
         return TrackCheck([Violation("plan", f"turning_radius_m must be a number, got {radius!r}")])
     check = verify_waypoints(waypoints, float(radius), problem.own_ship, problem.goal, area.geometry,
                              problem.targets, status)  # fmt: skip
+    check.min_depth_under_keel_m = depth_under_keel(waypoints, chart, area.frame, problem.own_ship.draught)
     if simulate:
         allowance = plan.get("lateral_margin_m", math.nan) - 0.5 * problem.own_ship.beam
         if not math.isfinite(allowance):

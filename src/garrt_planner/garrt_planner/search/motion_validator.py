@@ -15,7 +15,6 @@ Nothing here knows the tree: the search hands in motions and start times and get
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from functools import cached_property
 
 import numpy as np
 import shapely
@@ -40,36 +39,35 @@ def default_cross_track_allowance(own: OwnShip) -> float:
     MIN_CROSS_TRACK_ALLOWANCE_M."""
     if own.turning_radius <= 0.0:
         return MIN_CROSS_TRACK_ALLOWANCE_M
-    lag = own.speed * own.yaw_time_constant_s
+    lag = own.speed * own.yaw_time_constant
     return max(MIN_CROSS_TRACK_ALLOWANCE_M, CROSS_TRACK_LAG_FACTOR * lag * lag / own.turning_radius)
 
 
-@dataclass(frozen=True)
 class Motions:
     """k curves and their polylines (made when first needed): points (k, m, 2), each within
     `chord_error_m` inside the true arcs, and the arc length at each point (k, m)."""
 
-    curves: Curves
-    chord_error_m: float
+    __slots__ = ("curves", "chord_error_m", "length", "_polylines")
+
+    def __init__(self, curves: Curves, chord_error_m: float) -> None:
+        self.curves, self.chord_error_m, self.length = curves, chord_error_m, curves.length
+        self._polylines: tuple[np.ndarray, np.ndarray] | None = None
 
     def __len__(self) -> int:
         return len(self.curves)
 
-    @property
-    def length(self) -> np.ndarray:
-        return self.curves.length
-
-    @cached_property
-    def _polylines(self) -> tuple[np.ndarray, np.ndarray]:
-        return self.curves.points(self.chord_error_m)
+    def _made(self) -> tuple[np.ndarray, np.ndarray]:
+        if self._polylines is None:
+            self._polylines = self.curves.points(self.chord_error_m)
+        return self._polylines
 
     @property
     def points(self) -> np.ndarray:
-        return self._polylines[0]
+        return self._made()[0]
 
     @property
     def arc_length(self) -> np.ndarray:
-        return self._polylines[1]
+        return self._made()[1]
 
     def select(self, index: np.ndarray) -> Motions:
         return Motions(self.curves.select(index), self.chord_error_m)

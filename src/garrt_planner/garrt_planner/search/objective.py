@@ -14,7 +14,6 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from functools import cached_property
 from typing import Protocol
 
 import numpy as np
@@ -72,9 +71,8 @@ class DensityTerm:
     weight: float
     density: DensityField
 
-    @cached_property
-    def _values(self) -> np.ndarray:
-        return np.ascontiguousarray(self.density.values, dtype=np.float64)
+    def __post_init__(self) -> None:  # the grid as the compiled integral reads it, once
+        object.__setattr__(self, "_values", np.ascontiguousarray(self.density.values, dtype=np.float64))
 
     def motion_costs(self, motions: Motions) -> np.ndarray:
         grid = self.density

@@ -232,11 +232,11 @@ class RRTStar:
 
     # --- costs and feasibility of candidate motions ---------------------------------------------
     def _costs(self, motions: Motions, base: np.ndarray, limit: np.ndarray | float) -> np.ndarray:
-        """base + the objective cost of each motion, for the motions whose lower bound is below limit;
-        infinite for the others and where the ship cannot reach the point this way."""
+        """base + the objective cost of each motion whose lower bound keeps it below limit; infinite for
+        the others and where the ship cannot reach the point this way."""
         low, _ = self.objective.motion_bounds(motions)
         total = np.full(len(motions), math.inf)
-        worth = np.flatnonzero(np.isfinite(motions.length) & (base + low < limit))
+        worth = np.flatnonzero((base + low < limit) & np.isfinite(motions.length))
         if len(worth):
             total[worth] = base[worth] + self.objective.motion_costs(motions.select(worth))
         return total
@@ -251,11 +251,11 @@ class RRTStar:
             if (base + self.objective.lower_bound(dist)).min() + to_goal >= self.best_cost:
                 return -1  # no better path can pass here
         motions = self.motion.to_points(starts, self.course[candidates], _rows(point, len(candidates)))
-        _, high = self.objective.motion_bounds(motions)
         reachable = np.isfinite(motions.length)
         if not reachable.any():
             return -1
         # a candidate whose lower bound exceeds another's upper bound cannot be the best
+        _, high = self.objective.motion_bounds(motions)
         total = self._costs(motions, base, (base + high)[reachable].min() + COST_TOLERANCE)
         order = np.flatnonzero(np.isfinite(total))
         ok = self.validator.valid(motions.select(order), self.length[candidates[order]] / self.speed)

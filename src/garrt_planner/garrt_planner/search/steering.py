@@ -16,8 +16,6 @@ starboard normal of the course's unit vector u(chi) = (sin chi, cos chi). The lo
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
-from functools import cached_property
 
 import numpy as np
 
@@ -41,17 +39,18 @@ def max_chord_angle(radius: float, chord_error_m: float) -> float:
     return 2.0 * math.acos(1.0 - chord_error_m / radius)
 
 
-@dataclass(frozen=True)
 class Curves:
     """k curves of one radius: from a start state, a turn, a straight and a second turn (angle 0 for CS).
 
     rows (k, 5): side1, turn1 [rad], straight [m], side2, turn2 [rad]; an infinite straight marks a
-    curve that does not exist (the target inside the turning circles)."""
+    curve that does not exist (the target inside the turning circles). Treated as immutable.
+    """
 
-    start: np.ndarray  # (k, 2)
-    course: np.ndarray  # (k,) course at the start
-    rows: np.ndarray  # (k, 5)
-    radius: float
+    __slots__ = ("start", "course", "rows", "radius", "length")
+
+    def __init__(self, start: np.ndarray, course: np.ndarray, rows: np.ndarray, radius: float) -> None:
+        self.start, self.course, self.rows, self.radius = start, course, rows, radius
+        self.length = radius * (rows[:, kernels.TURN1] + rows[:, kernels.TURN2]) + rows[:, kernels.STRAIGHT]
 
     def __len__(self) -> int:
         return len(self.course)
@@ -61,10 +60,6 @@ class Curves:
     straight = property(lambda self: self.rows[:, kernels.STRAIGHT])
     side2 = property(lambda self: self.rows[:, kernels.SIDE2])
     turn2 = property(lambda self: self.rows[:, kernels.TURN2])
-
-    @cached_property
-    def length(self) -> np.ndarray:
-        return self.radius * (self.turn1 + self.turn2) + self.straight
 
     @property
     def straight_course(self) -> np.ndarray:

@@ -1,0 +1,72 @@
+"""The ship's motions: turn-straight(-turn) curves of the turning radius, and their check against the water.
+
+Expected figures come from plane geometry done here (circle through the start, tangent lines), not
+from the planner's formulas."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+import shapely
+from planner_fixtures import FRAME
+
+from garrt_enc.navigable_area import NavigableArea
+from garrt_planner.encounter.kinematics import OwnShip
+from garrt_planner.search.motion_validator import CHORD_ERROR_M, MotionValidator, ShipMotion
+
+RADIUS = 300.0
+
+
+def _headings(points: np.ndarray) -> np.ndarray:
+    d = np.diff(points, axis=0)
+    return np.arctan2(d[:, 0], d[:, 1])
+
+
+def test_a_turn_then_straight_starts_on_the_course_and_turns_no_tighter_than_the_radius():
+    rng = np.random.default_rng(4)
+    starts, courses = rng.uniform(-500, 500, (200, 2)), rng.uniform(-math.pi, math.pi, 200)
+    targets = starts + rng.uniform(-3000, 3000, (200, 2))
+    motions = ShipMotion(RADIUS, chord_error_m=0.05).to_points(starts, courses, targets)
+    ok = np.isfinite(motions.length)
+    assert ok.mean() > 0.9
+    for p, c, t in zip(motions.points[ok], courses[ok], targets[ok], strict=True):
+        p = p[np.concatenate([[True], np.hypot(*np.diff(p, axis=0).T) > 1e-9])]
+        assert np.allclose(p[-1], t, atol=1e-6)  # it ends at the target
+        heading = _headings(p)
+        first = (heading[0] - c + math.pi) % (2 * math.pi) - math.pi
+        assert abs(first) < 0.06  # leaves on the ship's course (the first chord of a 0.05 m sagitta)
+        # the curvature between successive chords never exceeds 1 / R: turn angle / chord length
+        turn = np.abs((np.diff(heading) + math.pi) % (2 * math.pi) - math.pi)
+        chords = np.hypot(*np.diff(p, axis=0).T)
+        mid = 0.5 * (chords[1:] + chords[:-1])
+        assert np.all(turn <= mid / RADIUS * 1.001 + 1e-9)
+
+
+def test_a_turn_straight_turn_arrives_on_the_given_course():
+    rng = np.random.default_rng(5)
+    starts, courses = rng.uniform(-500, 500, (100, 2)), rng.uniform(-math.pi, math.pi, 100)
+    targets, end_courses = rng.uniform(-3000, 3000, (100, 2)), rng.uniform(-math.pi, math.pi, 100)
+    motions = ShipMotion(RADIUS, chord_error_m=0.05).to_states(starts, courses, targets, end_courses)
+    for p, t, c in zip(motions.points, targets, end_courses, strict=True):
+        p = p[np.concatenate([[True], np.hypot(*np.diff(p, axis=0).T) > 1e-9])]
+        assert np.allclose(p[-1], t, atol=1e-6)
+        last = (_headings(p)[-1] - c + math.pi) % (2 * math.pi) - math.pi
+        assert abs(last) < 0.06
+
+
+def test_the_turn_is_checked_where_it_bows_out_not_only_along_its_chord():
+    """Heading east 50 m from the east bank of a 400 m channel, for a point 600 m north: the port turn of
+    300 m swings 300 m east of the start (the circle through the start with its centre 300 m north),
+    far over the bank, while the chord from start to end stays in the channel."""
+    water = NavigableArea.from_geometry(shapely.box(0.0, -1000.0, 400.0, 2000.0), FRAME, draught_m=9.0)
+    own = OwnShip(350.0, 0.0, math.pi / 2, 5.0, 20.0, 0, 5.0, RADIUS, beam_m=4.0)
+    validator = MotionValidator(water, own, cross_track_allowance_m=0.0)
+    bow_out = validator.motion.to_points(own.position, [own.course], [[350.0, 600.0]])
+    assert shapely.covers(water.geometry, shapely.LineString([own.position, [350.0, 600.0]]))  # the chord
+    assert bow_out.points[0][:, 0].max() == pytest.approx(350.0 + RADIUS, abs=CHORD_ERROR_M)
+    assert not validator.in_water(bow_out)[0]
+    # the same motion from the middle of a channel wide enough for it is in water
+    wide = NavigableArea.from_geometry(shapely.box(-400.0, -1000.0, 1000.0, 2000.0), FRAME, draught_m=9.0)
+    assert MotionValidator(wide, own, cross_track_allowance_m=0.0).in_water(bow_out)[0]
