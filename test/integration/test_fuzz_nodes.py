@@ -298,8 +298,10 @@ def test_enc_map_node_survives_parameter_fuzzing(launch, probe):
     from rcl_interfaces.srv import SetParameters
     from rclpy.parameter import Parameter
 
-    restore = [Parameter(k, value=v) for k, v in enc_map_parameters(scenario).items()]
-    restore += [Parameter("synthetic", value=False), Parameter("hazard_buffer_m", value=20.0),
+    settings = {k: v for k, v in enc_map_parameters(scenario).items() if k != "synthetic"}
+    restore = [Parameter(k, value=v) for k, v in settings.items()]
+    restore += [Parameter("chart_paths", value=[str(chart_paths(scenario)[0])]),  # the synthetic chart's file
+                Parameter("synthetic", value=False), Parameter("hazard_buffer_m", value=20.0),
                 Parameter("geofilter", Parameter.Type.DOUBLE_ARRAY, []),
                 Parameter("origin_lat", value=first.origin_latitude),  # NaN ("the centre") is refused
                 Parameter("origin_lon", value=first.origin_longitude)]  # fmt: skip

@@ -184,7 +184,11 @@ def test_stand_on_keeps_the_nominal_route(launch, probe):
     plan = _run_until_plan(probe, scenario, area, lambda p: p.status == WaypointSequence.STAND_ON)
     assert plan.encounter == WaypointSequence.CROSSING_STAND_ON and plan.iterations == 0
     points = np.array([[w.east, w.north] for w in plan.waypoints])
-    assert len(points) == 2  # own position and the route's end: no deviation
+    # the route as the ship sails it, from its position and course: no deviation from the route's line
+    start, end = points[0], points[-1]
+    along = (end - start) / np.linalg.norm(end - start)
+    offsets = np.abs(np.cross(along, points - start))
+    assert offsets.max() < 5.0 and "the waypoints are the nominal route" in plan.message
 
 
 def test_new_draught_gives_a_new_area_and_a_new_plan(launch, probe):

@@ -51,7 +51,10 @@ def test_a_turn_tighter_than_the_ship_can_turn_is_a_violation():
     water = shapely.box(0.0, 0.0, 6000.0, 6000.0)
     tight = 100.0 * math.tan(math.radians(90.0) / 2.0)  # the wheel-over of a 100 m radius turn
     rows = np.array([[100.0, 500.0, 0.0], [3000.0, 500.0, tight], [3000.0, 4000.0, 0.0]])
-    kinds = [(v.kind, "tighter" in v.message) for v in verify_waypoints(rows, 400.0, own, (4000.0, 3000.0), water, []).violations]
+    kinds = [
+        (v.kind, "tighter" in v.message)
+        for v in verify_waypoints(rows, 400.0, own, (4000.0, 3000.0), water, []).violations
+    ]
     assert kinds == [("turn", True)]
 
 
