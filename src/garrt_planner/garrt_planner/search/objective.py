@@ -37,7 +37,8 @@ class Term(Protocol):
     def motion_costs(self, motions: Motions) -> np.ndarray: ...
 
     def motion_bounds(self, motions: Motions) -> tuple[np.ndarray, np.ndarray]:
-        """Lower and upper bounds of motion_costs, cheaper than the costs."""
+        """Lower and upper bounds of motion_costs, cheaper than the costs (infinite for a motion whose
+        curve does not exist)."""
         ...
 
     @property
@@ -81,7 +82,8 @@ class DensityTerm:
         )
 
     def motion_bounds(self, motions: Motions) -> tuple[np.ndarray, np.ndarray]:
-        return np.zeros(len(motions)), self.weight * motions.length  # 0 <= 1 - F <= 1
+        high = self.weight * motions.length  # 0 <= 1 - F <= 1; a motion that does not exist costs infinitely
+        return np.where(np.isfinite(high), 0.0, np.inf), high
 
     @property
     def bound_rate(self) -> float:

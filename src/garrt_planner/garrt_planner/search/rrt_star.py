@@ -231,12 +231,13 @@ class RRTStar:
         )
 
     # --- costs and feasibility of candidate motions ---------------------------------------------
-    def _costs(self, motions: Motions, base: np.ndarray, limit: np.ndarray | float) -> np.ndarray:
-        """base + the objective cost of each motion whose lower bound keeps it below limit; infinite for
-        the others and where the ship cannot reach the point this way."""
-        low, _ = self.objective.motion_bounds(motions)
+    def _costs(
+        self, motions: Motions, base: np.ndarray, low: np.ndarray, limit: np.ndarray | float
+    ) -> np.ndarray:
+        """base + the objective cost of each motion whose lower bound `low` keeps it below limit;
+        infinite for the others (and where the ship cannot reach the point this way: low is infinite)."""
         total = np.full(len(motions), math.inf)
-        worth = np.flatnonzero((base + low < limit) & np.isfinite(motions.length))
+        worth = np.flatnonzero(base + low < limit)
         if len(worth):
             total[worth] = base[worth] + self.objective.motion_costs(motions.select(worth))
         return total
@@ -251,13 +252,13 @@ class RRTStar:
             if (base + self.objective.lower_bound(dist)).min() + to_goal >= self.best_cost:
                 return -1  # no better path can pass here
         motions = self.motion.to_points(starts, self.course[candidates], _rows(point, len(candidates)))
-        reachable = np.isfinite(motions.length)
-        if not reachable.any():
+        low, high = self.objective.motion_bounds(motions)
+        best_high = float(np.min(base + high))
+        if not math.isfinite(best_high):  # no candidate reaches the point
             return -1
         # a candidate whose lower bound exceeds another's upper bound cannot be the best
-        _, high = self.objective.motion_bounds(motions)
-        total = self._costs(motions, base, (base + high)[reachable].min() + COST_TOLERANCE)
-        order = np.flatnonzero(np.isfinite(total))
+        total = self._costs(motions, base, low, best_high + COST_TOLERANCE)
+        order = np.flatnonzero(total < math.inf)
         ok = self.validator.valid(motions.select(order), self.length[candidates[order]] / self.speed)
         if not ok.any():
             return -1
@@ -304,7 +305,10 @@ class RRTStar:
             return
         motions = self._motions_to_near(new, near)
         limit = self.node_cost[near] - COST_TOLERANCE
-        edge = self._costs(motions, np.full(len(near), self.node_cost[new]), limit) - self.node_cost[new]
+        base = np.full(len(near), self.node_cost[new])
+        edge = (
+            self._costs(motions, base, self.objective.motion_bounds(motions)[0], limit) - self.node_cost[new]
+        )
         better = np.flatnonzero(self.node_cost[new] + edge < limit)
         if not len(better):
             return

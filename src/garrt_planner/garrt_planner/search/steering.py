@@ -48,9 +48,18 @@ class Curves:
 
     __slots__ = ("start", "course", "rows", "radius", "length")
 
-    def __init__(self, start: np.ndarray, course: np.ndarray, rows: np.ndarray, radius: float) -> None:
+    def __init__(
+        self,
+        start: np.ndarray,
+        course: np.ndarray,
+        rows: np.ndarray,
+        radius: float,
+        length: np.ndarray | None = None,
+    ) -> None:
         self.start, self.course, self.rows, self.radius = start, course, rows, radius
-        self.length = radius * (rows[:, kernels.TURN1] + rows[:, kernels.TURN2]) + rows[:, kernels.STRAIGHT]
+        if length is None:
+            length = radius * (rows[:, kernels.TURN1] + rows[:, kernels.TURN2]) + rows[:, kernels.STRAIGHT]
+        self.length = length
 
     def __len__(self) -> int:
         return len(self.course)
@@ -76,7 +85,9 @@ class Curves:
                    np.concatenate([p.rows for p in parts]), parts[0].radius)  # fmt: skip
 
     def select(self, index: np.ndarray | slice) -> Curves:
-        return Curves(self.start[index], self.course[index], self.rows[index], self.radius)
+        return Curves(
+            self.start[index], self.course[index], self.rows[index], self.radius, self.length[index]
+        )
 
     def end(self) -> np.ndarray:
         """(k, 2) end points."""
