@@ -24,6 +24,7 @@ import shapely
 
 from garrt_enc.area_builder import build_navigable_area
 from garrt_enc.chart_reader import ChartData
+from garrt_enc.charted_depth import depths_at
 from garrt_planner.bridge.plot import plot_simulation
 from garrt_planner.bridge.record import SimRecord, target_pass, target_states_at, unique_by_time
 from garrt_planner.bridge.suite_setup import SimSetup
@@ -42,16 +43,7 @@ REPORT_FILES = ("report.json", "report.png", "track.csv", "targets.csv")
 def depth_along(own: np.ndarray, chart: ChartData, setup: SimSetup) -> dict:
     """Charted depth under every own-ship position: the shallowest DRVAL1 of the depth areas there."""
     lon, lat = setup.frame.to_geodetic(own[:, 2], own[:, 1])
-    points = shapely.points(lon, lat)
-    point_index, area_index = shapely.STRtree(chart.depth_areas).query(points, predicate="within")
-    depth = np.full(len(points), np.nan)
-    values = chart.drval1[area_index]
-    known = np.isfinite(values)
-    np.fmin.at(depth, point_index[known], values[known])
-    on_land = np.zeros(len(points), bool)
-    if len(chart.land):
-        land_points, _ = shapely.STRtree(chart.land).query(points, predicate="intersects")
-        on_land[land_points] = True
+    depth, on_land = depths_at(chart, np.atleast_1d(lon), np.atleast_1d(lat))
     draught = setup.scenario.own_ship.draught_m
     clearance = setup.scenario.chart["clearance_m"]
     required = draught + clearance
