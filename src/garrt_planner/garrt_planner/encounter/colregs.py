@@ -134,6 +134,11 @@ class SideRule:
     crossing_axis: int  # 0: the target's beam line (x = 0), 1: its track line (y = 0)
     sign: float  # required sign of the other coordinate at the crossing
 
+    def forbidden_band(self) -> tuple[float, float, float, float]:
+        """(target index, axis crossed, forbidden from, to) of the other body coordinate at a crossing."""
+        band = (0.0, math.inf) if self.sign < 0.0 else (-math.inf, 0.0)  # sign * other <= 0 is forbidden
+        return (float(self.target_index), float(self.crossing_axis), *band)
+
     def violated(self, a: np.ndarray, b: np.ndarray) -> np.ndarray:
         """True for each edge r(s) = A + s B (body frame, (k, 2)) crossing the line on the wrong side."""
         k, other = self.crossing_axis, 1 - self.crossing_axis

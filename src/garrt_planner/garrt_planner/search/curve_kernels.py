@@ -212,6 +212,60 @@ def discomfort_integrals(
     return out
 
 
+@njit(cache=True)
+def _chord_bad(ax, ay, bx, by, basis, semi, j) -> tuple[bool, float, float, float, float]:
+    """Whether chord A + s B (world, relative to target j) enters j's comfort zone; its body frame too."""
+    a0 = ax * basis[j, 0, 0] + ay * basis[j, 1, 0]  # ahead
+    a1 = ax * basis[j, 0, 1] + ay * basis[j, 1, 1]  # starboard
+    b0 = bx * basis[j, 0, 0] + by * basis[j, 1, 0]
+    b1 = bx * basis[j, 0, 1] + by * basis[j, 1, 1]
+    sa0, sa1, sb0, sb1 = a0 / semi[j, 0], a1 / semi[j, 1], b0 / semi[j, 0], b1 / semi[j, 1]
+    bb = sb0 * sb0 + sb1 * sb1
+    s = min(max(-(sa0 * sb0 + sa1 * sb1) / bb, 0.0), 1.0) if bb > 0.0 else 0.0
+    c0, c1 = sa0 + s * sb0, sa1 + s * sb1
+    return c0 * c0 + c1 * c1 < 1.0, a0, a1, b0, b1
+
+
+@njit(cache=True)
+def chords_clear(
+    starts: np.ndarray, ends: np.ndarray, t0: np.ndarray, t1: np.ndarray, positions: np.ndarray,
+    velocities: np.ndarray, basis: np.ndarray, semi_axes: np.ndarray, rules: np.ndarray, per_motion: int,
+) -> np.ndarray:  # fmt: skip
+    """For k motions of `per_motion` chords each (chord c sailed from starts[c] at t0[c] to ends[c] at
+    t1[c]): True where no chord enters a target's comfort zone (the ellipse of semi_axes in the target's
+    body frame, closed form on the chord's linear relative motion) or crosses a target's body axis in a
+    forbidden part. rules (r, 4): target index, axis crossed (0: beam line, 1: track line), and the
+    forbidden [from, to] of the other body coordinate there."""
+    out = np.ones(len(starts) // per_motion, dtype=np.bool_)
+    for c in range(len(starts)):
+        motion = c // per_motion
+        if not out[motion]:
+            continue
+        for j in range(len(positions)):
+            ax = starts[c, 0] - positions[j, 0] - t0[c] * velocities[j, 0]
+            ay = starts[c, 1] - positions[j, 1] - t0[c] * velocities[j, 1]
+            bx = ends[c, 0] - starts[c, 0] - (t1[c] - t0[c]) * velocities[j, 0]
+            by = ends[c, 1] - starts[c, 1] - (t1[c] - t0[c]) * velocities[j, 1]
+            inside, a0, a1, b0, b1 = _chord_bad(ax, ay, bx, by, basis, semi_axes, j)
+            if inside:
+                out[motion] = False
+                break
+            for r in range(len(rules)):
+                if int(rules[r, 0]) != j:
+                    continue
+                a_cross, b_cross = (a0, b0) if rules[r, 1] == 0.0 else (a1, b1)
+                a_other, b_other = (a1, b1) if rules[r, 1] == 0.0 else (a0, b0)
+                if b_cross == 0.0:
+                    continue
+                s = -a_cross / b_cross
+                if 0.0 <= s <= 1.0 and rules[r, 2] <= a_other + s * b_other <= rules[r, 3]:
+                    out[motion] = False
+                    break
+            if not out[motion]:
+                break
+    return out
+
+
 def _compile() -> None:
     """Compile (or load from numba's cache) every loop now, not inside the first plan's time budget."""
     starts, courses, targets = np.zeros((1, 2)), np.zeros(1), np.ones((1, 2))
@@ -221,6 +275,8 @@ def _compile() -> None:
     positions_at(starts, courses, rows, 1.0, courses)
     polylines(starts, courses, rows, 1.0, 0.1)
     discomfort_integrals(starts, courses, rows, 1.0, np.zeros((2, 2)), 0.0, 0.0, 1.0)
+    chords_clear(starts, targets, courses, courses, starts, starts, np.ones((1, 2, 2)), np.ones((1, 2)),
+                 np.zeros((1, 4)), 1)  # fmt: skip
 
 
 _compile()

@@ -22,7 +22,8 @@ import shapely
 from garrt_enc.navigable_area import NavigableArea
 from garrt_planner.encounter.colregs import SideRule
 from garrt_planner.encounter.kinematics import OwnShip, TargetSet, Vessel
-from garrt_planner.encounter.target_domain import edges_enter_domains, semi_axes_of
+from garrt_planner.encounter.target_domain import semi_axes_of
+from garrt_planner.search.curve_kernels import chords_clear
 from garrt_planner.search.steering import Curves, turn_straight_turn, turn_then_straight
 
 CHORD_ERROR_M = 1.0  # the turns' polylines lie at most this far inside the true arcs
@@ -123,6 +124,7 @@ class MotionValidator:
         self.semi_axes = semi_axes_of(self.target_set) + self.domain_margin_m
         self.time_dependent = bool(self.targets)
         self.water = self.area.eroded(self.lateral_margin_m + self.motion.chord_error_m)
+        self._rules = np.array([rule.forbidden_band() for rule in self.side_rules], float).reshape(-1, 4)
 
     @property
     def lateral_margin_m(self) -> float:
@@ -149,14 +151,12 @@ class MotionValidator:
         if not self.time_dependent or not k:
             return np.ones(k, bool)
         starts, ends, s0, s1 = motions.chords()
-        start_times = np.repeat(np.broadcast_to(np.asarray(t0, float), (k,)), motions.points.shape[1] - 1)
-        a, b = self.target_set.body_motion(
-            starts, ends, start_times + s0 / self.speed, start_times + s1 / self.speed
-        )
-        bad = edges_enter_domains(a, b, self.semi_axes).any(axis=0)
-        for rule in self.side_rules:
-            bad |= rule.violated(a[rule.target_index], b[rule.target_index])
-        return ~bad.reshape(k, -1).any(axis=1)
+        per_motion = motions.points.shape[1] - 1
+        start_times = np.repeat(np.broadcast_to(np.asarray(t0, float), (k,)), per_motion)
+        targets = self.target_set
+        return chords_clear(np.ascontiguousarray(starts), np.ascontiguousarray(ends), start_times + s0 / self.speed,
+                            start_times + s1 / self.speed, targets.position, targets.velocity,
+                            np.ascontiguousarray(targets.basis), self.semi_axes, self._rules, per_motion)  # fmt: skip
 
     def valid(self, motions: Motions, t0: np.ndarray) -> np.ndarray:
         """Water and targets together; the target test only for motions in water."""
