@@ -152,19 +152,25 @@ class MotionValidator:
             return np.ones(k, bool)
         starts, ends, s0, s1 = motions.chords()
         per_motion = motions.points.shape[1] - 1
-        start_times = np.repeat(np.broadcast_to(np.asarray(t0, float), (k,)), per_motion)
+        start_times = np.repeat(t0, per_motion)
         targets = self.target_set
         return chords_clear(np.ascontiguousarray(starts), np.ascontiguousarray(ends), start_times + s0 / self.speed,
                             start_times + s1 / self.speed, targets.position, targets.velocity,
                             np.ascontiguousarray(targets.basis), self.semi_axes, self._rules, per_motion)  # fmt: skip
 
     def valid(self, motions: Motions, t0: np.ndarray) -> np.ndarray:
-        """Water and targets together; the target test only for motions in water."""
-        ok = np.isfinite(motions.length)
-        ok[ok] = self.in_water(motions.select(np.flatnonzero(ok)))
+        """Water and targets together for motions sailed from times t0 (one per motion); the target
+        test only for motions in water."""
+        finite = np.isfinite(motions.length)
+        if not finite.all():
+            ok = finite
+            ok[finite] = self.valid(motions.select(np.flatnonzero(finite)), t0[finite])
+            return ok
+        ok = self.in_water(motions)
         if self.time_dependent and ok.any():
+            if ok.all():
+                return self.clear_of_targets(motions, t0)
             sel = np.flatnonzero(ok)
-            t0 = np.broadcast_to(np.asarray(t0, float), (len(motions),))
             ok[sel] = self.clear_of_targets(motions.select(sel), t0[sel])
         return ok
 
@@ -178,4 +184,4 @@ class MotionValidator:
         """A whole track (consecutive curves from the own ship's state at t = 0) in water and clear."""
         motions = self.motion.sampled(curves)
         t0 = np.concatenate([[0.0], np.cumsum(curves.length)[:-1]]) / self.speed
-        return bool(self.valid(motions, t0).all())
+        return bool(self.valid(motions, np.asarray(t0, float)).all())
