@@ -1,16 +1,21 @@
 """AIS position CSV files -> columnar records: the Danish Maritime Authority and US MarineCadastre formats.
 
-Both formats carry the vessel's static columns (draught, length, ship type) on each row; rows that
-know them also become static reports, so the join fills the vessel's other rows. Rows with the
-wrong number of fields or without a valid MMSI are counted as garbled and skipped; rows whose
-position is empty or not a number count as no_position; other fields that are not numbers are unknown.
+Files are read in chunks of whole lines, each parsed by pyarrow's CSV reader, so memory is bounded
+by the chunk size whatever the file's. Columns are found by their header names (quoted or not, any
+order, any case, with or without a byte order mark; CRLF line ends and empty lines are fine). Both
+formats carry the vessel's static columns (draught, length, ship type) on each row; rows that know
+them also become static reports, so the join fills the vessel's other rows. Rows with the wrong
+number of fields or without a valid MMSI are counted as garbled and skipped; rows whose position is
+empty or not a number count as no_position; other fields that are not numbers are unknown. A chunk
+pyarrow cannot parse at all is skipped and counted as a corrupt block.
 """
 
 from __future__ import annotations
 
+import csv
 import math
+from collections.abc import Iterator, Sequence
 from dataclasses import dataclass
-from pathlib import Path
 
 import numpy as np
 import pyarrow as pa
@@ -20,15 +25,17 @@ import pyarrow.csv as pacsv
 from garrt_ais_sim.ais_records import (
     KNOT_M_S,
     NAV_STATUS_UNDEFINED,
+    STATIC_FIELDS,
     AisFileData,
     AisRecords,
     ReadSummary,
     StaticReports,
 )
+from garrt_ais_sim.ais_source import AisPiece, first_line, text_chunks
 from garrt_enc.errors import InputError
 
-DMA_HEADER_START = "# Timestamp"
-MARINECADASTRE_HEADER_START = "MMSI,BaseDateTime"
+CHUNK_BYTES = 16 << 20  # CSV text parsed at a time: ~180,000 MarineCadastre rows
+ALL_FIELDS = tuple(AisRecords.empty().columns())
 
 # DMA writes ship types and navigational status as text; ITU-R M.1371-5 codes for them
 # (ship type: first code of the group, e.g. 70 "cargo, all ships of this type").
@@ -44,163 +51,265 @@ _DMA_NAV_STATUS = {
     "engaged in fishing": 7, "under way sailing": 8, "ais-sart": 14, "unknown value": 15,
 }  # fmt: skip
 _DMA_VESSEL_MOBILES = ("class a", "class b")  # "Type of mobile" rows that are vessel positions
+_DMA_MOBILE = "Type of mobile"
 
 _HEADING_NA_DEG = 511.0
 _SOG_NA_KN = 102.3
 _COG_NA_DEG = 360.0
+_NUMBER = r"^\s*[-+]?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?\s*$"
+_DIGITS = r"^\s*\d+\s*$"
 
 
 @dataclass(frozen=True)
 class _CsvFormat:
     name: str
-    time: str
     time_format: str
-    mmsi: str
-    lat: str
-    lon: str
-    sog_kn: str
-    cog_deg: str
-    heading_deg: str
-    draught: str
-    length: str
-    ship_type: str
-    nav_status: str
+    columns: dict[str, str]  # AisRecords field -> the format's column name
+    text_codes: dict[str, dict[str, int]]  # fields written as text names -> their codes
+
+    def announced_by(self, names: set[str]) -> bool:
+        keys = ("t", "mmsi")
+        return all(self.columns[k].lower() in names for k in keys) and (
+            self is not DMA_FORMAT or _DMA_MOBILE.lower() in names
+        )
 
 
 DMA_FORMAT = _CsvFormat(
-    "DMA CSV", "# Timestamp", "%d/%m/%Y %H:%M:%S", "MMSI", "Latitude", "Longitude", "SOG", "COG",
-    "Heading", "Draught", "Length", "Ship type", "Navigational status",
+    "DMA CSV", "%d/%m/%Y %H:%M:%S",
+    {"t": "# Timestamp", "mmsi": "MMSI", "lat": "Latitude", "lon": "Longitude", "sog": "SOG", "cog": "COG",
+     "heading": "Heading", "draught": "Draught", "length": "Length", "ship_type": "Ship type",
+     "nav_status": "Navigational status"},
+    {"ship_type": _DMA_SHIP_TYPES, "nav_status": _DMA_NAV_STATUS},
 )  # fmt: skip
 MARINECADASTRE_FORMAT = _CsvFormat(
-    "MarineCadastre CSV", "BaseDateTime", "%Y-%m-%dT%H:%M:%S", "MMSI", "LAT", "LON", "SOG", "COG",
-    "Heading", "Draft", "Length", "VesselType", "Status",
+    "MarineCadastre CSV", "%Y-%m-%dT%H:%M:%S",
+    {"t": "BaseDateTime", "mmsi": "MMSI", "lat": "LAT", "lon": "LON", "sog": "SOG", "cog": "COG",
+     "heading": "Heading", "draught": "Draft", "length": "Length", "ship_type": "VesselType",
+     "nav_status": "Status"},
+    {},
 )  # fmt: skip
+_FORMATS = (DMA_FORMAT, MARINECADASTRE_FORMAT)
 
 
-def csv_format_of(first_line: str) -> _CsvFormat | None:
-    """The CSV format a header line announces, or None."""
-    if first_line.startswith(DMA_HEADER_START):
-        return DMA_FORMAT
-    if first_line.startswith(MARINECADASTRE_HEADER_START):
-        return MARINECADASTRE_FORMAT
+def header_names(line: bytes | str) -> list[str]:
+    """Column names of a CSV header line: quotes, a byte order mark, spaces and CR removed."""
+    text = line.decode("utf-8", "replace") if isinstance(line, bytes) else line
+    text = text.removeprefix("\ufeff").strip()
+    return [name.strip() for name in next(csv.reader([text]), [])]
+
+
+def csv_format_of(line: bytes | str) -> _CsvFormat | None:
+    """The CSV format a header line announces (by its column names, in any order), or None."""
+    names = {name.lower() for name in header_names(line)}
+    return next((fmt for fmt in _FORMATS if fmt.announced_by(names)), None)
+
+
+@dataclass(frozen=True)
+class CsvLayout:
+    """A file's header: its format, its column names as written, and where each field is."""
+
+    fmt: _CsvFormat
+    names: tuple[str, ...]
+    column_of: dict[str, str]  # AisRecords field (and "mobile" for DMA) -> column name as written
+
+    @classmethod
+    def of(cls, piece: AisPiece) -> CsvLayout:
+        line = first_line(piece.path, piece.compression, piece.member)
+        fmt = csv_format_of(line)
+        if fmt is None:
+            raise InputError(
+                f"{piece.name}: unknown CSV header (expected the DMA columns '# Timestamp', 'Type of mobile', "
+                "'MMSI', ... or the MarineCadastre columns 'MMSI', 'BaseDateTime', ...)"
+            )
+        names = header_names(line)
+        lowered = [name.lower() for name in names]
+        twice = sorted({name for name in names if lowered.count(name.lower()) > 1})
+        if twice:
+            raise InputError(f"{piece.name}: {fmt.name} header names the columns {twice} more than once")
+        wanted = {**fmt.columns, **({"mobile": _DMA_MOBILE} if fmt is DMA_FORMAT else {})}
+        written = {name.lower(): name for name in names}
+        missing = [column for column in wanted.values() if column.lower() not in written]
+        if missing:
+            raise InputError(f"{piece.name}: {fmt.name} header lacks the columns {missing}")
+        return cls(fmt, tuple(names), {field: written[column.lower()] for field, column in wanted.items()})
+
+
+def iter_csv_blocks(
+    piece: AisPiece, fields: Sequence[str] = ALL_FIELDS, chunk_bytes: int = CHUNK_BYTES, threads: bool = True
+) -> Iterator[AisFileData]:
+    """The piece's rows in blocks: positions (only `fields` read, the others unknown), static
+    reports and a summary per block."""
+    layout = CsvLayout.of(piece)
+    wanted = [f for f in layout.fmt.columns if f in fields or f in ("mmsi", "lat", "lon")]
+    if layout.fmt is DMA_FORMAT:
+        wanted.append("mobile")
+    for chunk in text_chunks(piece, chunk_bytes, skip_first_line=True):
+        summary = ReadSummary()
+        table = _parse_chunk(chunk.data, layout, wanted, summary, threads) if chunk.data.strip() else None
+        if table is None and chunk.data.strip():
+            summary.corrupt_blocks += 1
+            summary.skipped_bytes += len(chunk.data)
+        if chunk.corrupt:
+            summary.corrupt_blocks += 1
+            summary.skipped_bytes += max(0, piece.size - chunk.input_bytes)
+        block = _block_of(table, layout, wanted, summary) if table is not None else _empty_block(summary)
+        block.input_bytes = chunk.input_bytes
+        yield block
+
+
+def _empty_block(summary: ReadSummary) -> AisFileData:
+    return AisFileData(AisRecords.empty(), StaticReports.empty(), summary)
+
+
+def _parse_chunk(
+    data: bytes, layout: CsvLayout, wanted: list[str], summary: ReadSummary, threads: bool
+) -> pa.Table | None:
+    """The chunk's wanted columns, typed; text that does not convert is read tolerantly; None
+    when pyarrow cannot parse the chunk at all."""
+    columns = [layout.column_of[f] for f in wanted]
+    read = pacsv.ReadOptions(column_names=list(layout.names), use_threads=threads)
+    for tolerant in (False, True):
+        bad_rows = [0]
+
+        def skip_bad_row(row, bad_rows=bad_rows) -> str:
+            bad_rows[0] += 1
+            return "skip"
+
+        types = {layout.column_of[f]: _column_type(layout.fmt, f, tolerant) for f in wanted}
+        convert = pacsv.ConvertOptions(
+            include_columns=columns,
+            column_types=types,
+            timestamp_parsers=[layout.fmt.time_format, pacsv.ISO8601],
+            strings_can_be_null=True,
+        )
+        text = data.decode("utf-8", "replace").encode() if tolerant else data
+        try:
+            table = pacsv.read_csv(
+                pa.py_buffer(text),
+                read_options=read,
+                parse_options=pacsv.ParseOptions(invalid_row_handler=skip_bad_row),
+                convert_options=convert,
+            )
+        except pa.ArrowInvalid:
+            continue  # a value of the wrong type (or bad UTF-8): read as text and convert tolerantly
+        summary.garbled += bad_rows[0]
+        return table
     return None
 
 
-def _floats(table: pa.Table, name: str) -> np.ndarray:
+def _column_type(fmt: _CsvFormat, field: str, tolerant: bool) -> pa.DataType:
+    if tolerant or field == "mobile" or field in fmt.text_codes:
+        return pa.string()
+    if field == "t":
+        return pa.timestamp("ms")
+    if field == "mmsi":
+        return pa.int64()
+    return pa.float64()
+
+
+def _floats(column: pa.ChunkedArray) -> np.ndarray:
     """A column as float64, NaN where empty or not a number."""
-    column = table.column(name)
-    if pa.types.is_floating(column.type) or pa.types.is_integer(column.type):
-        return column.to_numpy(zero_copy_only=False).astype(np.float64)
-    text = column.to_pylist()
-    out = np.full(len(text), np.nan)
-    for i, value in enumerate(text):
-        try:
-            out[i] = float(value)
-        except (TypeError, ValueError):
-            pass
-    return out
+    if pa.types.is_string(column.type):
+        numeric = pc.match_substring_regex(column, _NUMBER)
+        column = pc.cast(pc.if_else(numeric, pc.utf8_trim_whitespace(column), None), pa.float64())
+    values = column.to_numpy(zero_copy_only=False).astype(np.float64)
+    return values
 
 
-def _codes(table: pa.Table, name: str, names: dict[str, int], unknown: int) -> np.ndarray:
+def _mmsi(column: pa.ChunkedArray) -> np.ndarray:
+    """MMSI as int64, 0 where empty or not a whole number."""
+    if pa.types.is_string(column.type):
+        digits = pc.match_substring_regex(column, _DIGITS)
+        column = pc.cast(pc.if_else(digits, pc.utf8_trim_whitespace(column), None), pa.int64())
+    return pc.fill_null(column, 0).to_numpy(zero_copy_only=False).astype(np.int64)
+
+
+def _codes(column: pa.ChunkedArray, names: dict[str, int], unknown: int) -> np.ndarray:
     """Integer codes of a column that holds either numbers or the DMA's text names."""
-    column = table.column(name)
-    if pa.types.is_integer(column.type) or pa.types.is_floating(column.type):
-        values = column.to_numpy(zero_copy_only=False).astype(np.float64)
+    if not names:
+        values = _floats(column)
         return np.where(np.isfinite(values), values, unknown).astype(np.int64)
-    lowered = pc.utf8_lower(pc.utf8_trim_whitespace(column.cast(pa.string()))).to_pylist()
-    return np.array([names.get(v, unknown) if v is not None else unknown for v in lowered], np.int64)
-
-
-def _epoch_seconds(table: pa.Table, fmt: _CsvFormat) -> np.ndarray:
-    """POSIX seconds of the time column (both formats write UTC without a zone), NaN when unparsable."""
-    column = table.column(fmt.time)
-    if not pa.types.is_timestamp(column.type):
-        column = pc.strptime(column.cast(pa.string()), format=fmt.time_format, unit="ms", error_is_null=True)
-    millis = column.cast(pa.timestamp("ms")).cast(pa.int64()).to_numpy(zero_copy_only=False)
-    return np.where(pc.is_null(column).to_numpy(zero_copy_only=False), np.nan, millis / 1000.0)
-
-
-def _read_table(path: Path, fmt: _CsvFormat, summary: ReadSummary) -> pa.Table:
-    def skip_bad_row(row) -> str:
-        summary.garbled += 1
-        return "skip"
-
-    wanted = [fmt.time, fmt.mmsi, fmt.lat, fmt.lon, fmt.sog_kn, fmt.cog_deg, fmt.heading_deg]
-    wanted += [fmt.draught, fmt.length, fmt.ship_type, fmt.nav_status]
-    if fmt is DMA_FORMAT:
-        wanted.append("Type of mobile")
-    with open(path, encoding="utf-8", errors="replace") as stream:
-        header = [name.strip() for name in stream.readline().rstrip("\r\n").split(",")]
-    missing = [name for name in wanted if name not in header]
-    if missing:
-        raise InputError(f"{path}: {fmt.name} header lacks the columns {missing}")
-    convert = pacsv.ConvertOptions(
-        include_columns=wanted,
-        timestamp_parsers=[fmt.time_format],
-        strings_can_be_null=True,
-        column_types={fmt.mmsi: pa.string()},
+    lowered = pc.utf8_lower(pc.utf8_trim_whitespace(column))
+    index = pc.fill_null(pc.index_in(lowered, value_set=pa.array(list(names))), -1).to_numpy(
+        zero_copy_only=False
     )
-    parse = pacsv.ParseOptions(invalid_row_handler=skip_bad_row)
-    try:
-        return pacsv.read_csv(path, parse_options=parse, convert_options=convert)
-    except pa.ArrowInvalid:
-        # a value of the wrong type somewhere: read text and convert column by column, tolerantly
-        text_types = {name: pa.string() for name in wanted}
-        convert = pacsv.ConvertOptions(
-            include_columns=wanted, column_types=text_types, strings_can_be_null=True
-        )
-        return pacsv.read_csv(path, parse_options=parse, convert_options=convert)
+    codes = np.append(np.fromiter(names.values(), np.int64), unknown)
+    return codes[index]
 
 
-def read_position_csv(path: str | Path) -> AisFileData:
-    """A DMA or MarineCadastre CSV file: positions, the static columns as reports, a summary."""
-    path = Path(path)
-    with open(path, encoding="utf-8", errors="replace") as stream:
-        fmt = csv_format_of(stream.readline())
-    if fmt is None:
-        raise InputError(
-            f"{path}: unknown CSV header (expected '{DMA_HEADER_START},...' or 'MMSI,BaseDateTime,...')"
-        )
-    summary = ReadSummary(files=[str(path)])
-    table = _read_table(path, fmt, summary)
-    n = table.num_rows
-    mmsi = _floats(table, fmt.mmsi)
-    lat, lon = _floats(table, fmt.lat), _floats(table, fmt.lon)
-    t = _epoch_seconds(table, fmt)
-    valid_mmsi = np.isfinite(mmsi) & (mmsi > 0) & (mmsi < 2**32)
+def _epoch_seconds(column: pa.ChunkedArray, fmt: _CsvFormat) -> np.ndarray:
+    """POSIX seconds of the time column (both formats write UTC without a zone), NaN when unparsable."""
+    if not pa.types.is_timestamp(column.type):
+        parsed = pc.strptime(column, format=fmt.time_format, unit="ms", error_is_null=True)
+        if fmt is MARINECADASTRE_FORMAT:  # also "2022-01-03 00:00:10"
+            spaced = pc.strptime(column, format="%Y-%m-%d %H:%M:%S", unit="ms", error_is_null=True)
+            parsed = pc.coalesce(parsed, spaced)
+        column = parsed
+    millis = pc.cast(pc.cast(column, pa.timestamp("ms")), pa.int64())
+    return pc.fill_null(pc.cast(millis, pa.float64()), math.nan).to_numpy(zero_copy_only=False) / 1000.0
+
+
+def _block_of(table: pa.Table, layout: CsvLayout, wanted: list[str], summary: ReadSummary) -> AisFileData:
+    """Positions, static reports and counts of one parsed chunk."""
+    fmt, column = layout.fmt, (lambda field: table.column(layout.column_of[field]))
+    mmsi = _mmsi(column("mmsi"))
+    valid_mmsi = (mmsi > 0) & (mmsi < 2**32)
     summary.garbled += int(np.count_nonzero(~valid_mmsi))
+    summary.messages += int(np.count_nonzero(valid_mmsi))
     keep = valid_mmsi
     if fmt is DMA_FORMAT:
-        mobile = pc.utf8_lower(table.column("Type of mobile").cast(pa.string())).to_pylist()
-        vessel = np.array([m in _DMA_VESSEL_MOBILES for m in mobile], bool) if n else np.zeros(0, bool)
+        mobile = pc.utf8_lower(pc.utf8_trim_whitespace(column("mobile")))
+        vessel = pc.fill_null(pc.is_in(mobile, value_set=pa.array(_DMA_VESSEL_MOBILES)), False)
+        vessel = vessel.to_numpy(zero_copy_only=False)
         summary.other_messages += int(np.count_nonzero(keep & ~vessel))
         keep = keep & vessel
+    lat, lon = _floats(column("lat")), _floats(column("lon"))
     has_position = (np.abs(lat) <= 90.0) & (np.abs(lon) <= 180.0)
     summary.no_position += int(np.count_nonzero(keep & ~has_position))
-    summary.messages += int(np.count_nonzero(valid_mmsi))
     keep &= has_position
 
-    sog_kn, cog_deg = _floats(table, fmt.sog_kn), _floats(table, fmt.cog_deg)
-    heading_deg = _floats(table, fmt.heading_deg)
-    draught, length = _floats(table, fmt.draught), _floats(table, fmt.length)
-    draught[~(draught > 0)] = np.nan  # 0 = not available (ITU-R M.1371 and both CSV exports)
-    length[~(length > 0)] = np.nan
-    ship_type = _codes(table, fmt.ship_type, _DMA_SHIP_TYPES, 0)
-    nav_status = _codes(table, fmt.nav_status, _DMA_NAV_STATUS, NAV_STATUS_UNDEFINED)
-    ship_type = np.where((ship_type >= 0) & (ship_type < 2**16), ship_type, 0)
-    nav_status = np.where((nav_status >= 0) & (nav_status <= 15), nav_status, NAV_STATUS_UNDEFINED)
-
+    values = {"mmsi": mmsi, "lat": lat, "lon": lon}
     deg = math.pi / 180.0
-    sog = np.where((sog_kn >= 0) & (sog_kn < _SOG_NA_KN), sog_kn * KNOT_M_S, np.nan)
-    cog = np.where((cog_deg >= 0) & (cog_deg < _COG_NA_DEG), cog_deg * deg, np.nan)
-    heading = np.where((heading_deg >= 0) & (heading_deg < 360.0), heading_deg * deg, np.nan)
-    columns = dict(
-        mmsi=mmsi, t=t, sog=sog, cog=cog, heading=heading, draught=draught, length=length,
-        lat=lat, lon=lon, ship_type=ship_type, nav_status=nav_status,
-    )  # fmt: skip
-    positions = AisRecords(**{name: value[keep] for name, value in columns.items()})
-    summary.positions = len(positions)
-    known = (np.isfinite(draught) | np.isfinite(length) | (ship_type > 0)) & valid_mmsi
-    static = StaticReports(mmsi[known], t[known], draught[known], length[known], ship_type[known])
-    summary.static_reports = len(static)
+    for field in wanted:
+        if field in values or field == "mobile":
+            continue
+        if field == "t":
+            values["t"] = _epoch_seconds(column("t"), fmt)
+        elif field in ("ship_type", "nav_status"):
+            unknown = NAV_STATUS_UNDEFINED if field == "nav_status" else 0
+            codes = _codes(column(field), fmt.text_codes.get(field, {}), unknown)
+            limit = 15 if field == "nav_status" else 2**16 - 1
+            values[field] = np.where((codes >= 0) & (codes <= limit), codes, unknown)
+        else:
+            number = _floats(column(field))
+            if field == "sog":
+                number = np.where((number >= 0) & (number < _SOG_NA_KN), number * KNOT_M_S, np.nan)
+            elif field == "cog":
+                number = np.where((number >= 0) & (number < _COG_NA_DEG), number * deg, np.nan)
+            elif field == "heading":
+                number = np.where((number >= 0) & (number < 360.0), number * deg, np.nan)
+            else:  # draught, length: 0 = not available (ITU-R M.1371 and both CSV exports)
+                number = np.where(number > 0, number, np.nan)
+            values[field] = number
+    n = int(np.count_nonzero(keep))
+    positions = AisRecords.from_columns(n, **{name: value[keep] for name, value in values.items()})
+    summary.positions += n
+    static = _static_rows(values, valid_mmsi, len(mmsi))
+    summary.static_reports += len(static)
     return AisFileData(positions, static, summary)
+
+
+def _static_rows(values: dict[str, np.ndarray], valid_mmsi: np.ndarray, n: int) -> StaticReports:
+    """The rows that know a static field (among those read) as static reports."""
+    known = np.zeros(n, bool)
+    for name in STATIC_FIELDS:
+        if name in values:
+            known |= np.isfinite(values[name]) if values[name].dtype.kind == "f" else values[name] > 0
+    known &= valid_mmsi
+    count = int(np.count_nonzero(known))
+    absent = {"ship_type": np.zeros(count, np.uint16)}
+    picked = {
+        name: values[name][known] if name in values else absent.get(name, np.full(count, np.nan))
+        for name in ("mmsi", "t", *STATIC_FIELDS)
+    }
+    return StaticReports(**picked)

@@ -3,17 +3,16 @@
 Understands multi-sentence messages, NMEA 4.10 tag blocks (`\\c:<unix time>,...*hh\\`, on the
 sentence's line or on a line of their own) and the Danish Maritime Authority's `$PGHP` timestamp
 sentences, or a POSIX time appended after the checksum (`...*hh,1411920140`). A timestamp applies to the next AIS sentence; a message takes the time of its first
-timed fragment. Plain or gzip files. Garbled lines (bad checksum, unknown sentence, undecodable
+timed fragment. Plain, gzip or zip files, decoded in blocks. Garbled lines (bad checksum, unknown sentence, undecodable
 payload) are counted in the summary and skipped, never fatal.
 """
 
 from __future__ import annotations
 
 import calendar
-import gzip
+import dataclasses
 import math
 from collections.abc import Iterable, Iterator
-from pathlib import Path
 
 from pyais.messages import AISSentence
 
@@ -25,6 +24,7 @@ from garrt_ais_sim.ais_records import (
     ReadSummary,
     StaticReports,
 )
+from garrt_ais_sim.ais_source import AisPiece, text_chunks
 
 POSITION_TYPES = frozenset({1, 2, 3, 18, 19, 27})  # ITU-R M.1371 vessel position reports
 STATIC_TYPES = frozenset({5, 24})  # static and voyage related data, static data report (class B)
@@ -38,17 +38,11 @@ _HEADING_NA = 511
 _LAT_NA = 91.0
 _LON_NA = 181.0
 
+CHUNK_BYTES = 4 << 20  # NMEA text decoded per block
+WARMUP_BYTES = 4096  # read before a byte range to learn its first messages' fragments and times
+
 _DEG = math.pi / 180.0
 _NAN = math.nan
-
-
-def open_text_lines(path: Path) -> Iterator[bytes]:
-    """Lines of a plain or gzip-compressed file, as bytes."""
-    with open(path, "rb") as probe:
-        gzipped = probe.read(2) == b"\x1f\x8b"
-    opener = gzip.open if gzipped else open
-    with opener(path, "rb") as stream:
-        yield from stream
 
 
 def tag_block_prefix(t: float) -> str:
@@ -155,75 +149,139 @@ def _add_message(msg, t: float, cols: _Columns, summary: ReadSummary) -> None:
         summary.other_messages += 1
 
 
-def decode_lines(lines: Iterable[bytes], summary: ReadSummary) -> _Columns:
-    """Decode NMEA lines into columns, counting what was seen in `summary`."""
-    cols = _Columns()
-    pending_time = _NAN  # from a tag block or $PGHP, for the next AIS sentence
-    fragments: dict[tuple, tuple[float, list[AISSentence]]] = {}
-    for raw in lines:
-        line = raw.strip()
+class NmeaDecoder:
+    """Decodes NMEA lines into columns, keeping multi-sentence and timestamp state between calls.
+
+    Lines fed with owned=False only build up that state (the lines before a piece's byte range:
+    a message completed there belongs to the previous piece); they are neither decoded into
+    columns nor counted.
+    """
+
+    def __init__(self) -> None:
+        self.cols = _Columns()
+        self.summary = ReadSummary()
+        self._pending_time = _NAN  # from a tag block or $PGHP, for the next AIS sentence
+        self._fragments: dict[tuple, tuple[float, list[AISSentence]]] = {}
+
+    def feed(self, lines: Iterable[bytes], owned: bool = True) -> None:
+        for raw in lines:
+            self._line(raw.strip(), owned)
+
+    def _line(self, line: bytes, owned: bool) -> None:
         if not line:
-            continue
+            return
+        summary = self.summary if owned else ReadSummary()
         try:
-            if line[:1] == b"\\":
-                end = line.find(b"\\", 1)
-                if end < 0:
-                    raise ValueError("unterminated tag block")
-                tag_time = _tag_block_time(line[1:end])
-                if tag_time is not None:
-                    pending_time = tag_time
-                line = line[end + 1 :]
-                if not line:
-                    continue
-            if line[:1] == b"$":
-                if line[1:5] == b"PGHP":
-                    pending_time = _pghp_time(line)
-                else:
-                    summary.other_sentences += 1  # other proprietary/NMEA sentences, e.g. $PSTT
-                continue
-            star = line.rfind(b"*")
-            if line.find(b",", star) > 0:  # some feeds append ",<unix time>" after the checksum
-                trailing_time = float(line[line.find(b",", star) + 1 :])
-                line = line[: line.find(b",", star)]
-                if math.isnan(pending_time):
-                    pending_time = trailing_time
-            sentence = AISSentence(line)
-            if not sentence.is_valid:
-                raise ValueError("checksum mismatch")
+            sentence = self._sentence(line, summary)
         except Exception:  # pyais raises several exception types for broken lines
             summary.garbled += 1
-            pending_time = _NAN
-            continue
-        t, pending_time = pending_time, _NAN
+            self._pending_time = _NAN
+            return
+        if sentence is None:
+            return
+        t, self._pending_time = self._pending_time, _NAN
         if sentence.frag_cnt > 1:
-            key = (sentence.seq_id, sentence.channel, sentence.frag_cnt)
-            if sentence.frag_num == 1 or key not in fragments:
-                if key in fragments:
-                    summary.incomplete += 1
-                fragments[key] = (t, [])
-            first_time, parts = fragments[key]
-            if math.isnan(first_time):
-                fragments[key] = (t, parts)
-            parts.append(sentence)
-            if len(parts) < sentence.frag_cnt:
-                continue
-            t = fragments.pop(key)[0]
-            sentence = AISSentence.assemble_from_iterable(parts)
+            assembled = self._assemble(sentence, t, summary)
+            if assembled is None:
+                return
+            t, sentence = assembled
+        if not owned:
+            return
         try:
-            message = sentence.decode()
-            _add_message(message, t, cols, summary)
+            _add_message(sentence.decode(), t, self.cols, summary)
         except Exception:  # a payload pyais cannot decode (truncated, unknown type)
             summary.garbled += 1
-    summary.incomplete += len(fragments)
-    return cols
+
+    def _sentence(self, line: bytes, summary: ReadSummary) -> AISSentence | None:
+        """The AIS sentence of a line (None for timestamp-only and other sentences)."""
+        if line[:1] == b"\\":
+            end = line.find(b"\\", 1)
+            if end < 0:
+                raise ValueError("unterminated tag block")
+            tag_time = _tag_block_time(line[1:end])
+            if tag_time is not None:
+                self._pending_time = tag_time
+            line = line[end + 1 :]
+            if not line:
+                return None
+        if line[:1] == b"$":
+            if line[1:5] == b"PGHP":
+                self._pending_time = _pghp_time(line)
+            else:
+                summary.other_sentences += 1  # other proprietary/NMEA sentences, e.g. $PSTT
+            return None
+        star = line.rfind(b"*")
+        if line.find(b",", star) > 0:  # some feeds append ",<unix time>" after the checksum
+            trailing_time = float(line[line.find(b",", star) + 1 :])
+            line = line[: line.find(b",", star)]
+            if math.isnan(self._pending_time):
+                self._pending_time = trailing_time
+        sentence = AISSentence(line)
+        if not sentence.is_valid:
+            raise ValueError("checksum mismatch")
+        return sentence
+
+    def _assemble(self, sentence: AISSentence, t: float, summary: ReadSummary):
+        """(time, whole message) once the last fragment arrived, else None."""
+        key = (sentence.seq_id, sentence.channel, sentence.frag_cnt)
+        if sentence.frag_num == 1:
+            if key in self._fragments:
+                summary.incomplete += 1
+            self._fragments[key] = (t, [])
+        elif key not in self._fragments:
+            summary.incomplete += 1  # a continuation without its first fragment
+            return None
+        first_time, parts = self._fragments[key]
+        if math.isnan(first_time):
+            self._fragments[key] = (t, parts)
+        parts.append(sentence)
+        if len(parts) < sentence.frag_cnt:
+            return None
+        t = self._fragments.pop(key)[0]
+        return t, AISSentence.assemble_from_iterable(parts)
+
+    def finish(self) -> None:
+        """End of the stream: fragments still waiting are incomplete messages."""
+        self.summary.incomplete += len(self._fragments)
+        self._fragments.clear()
+
+    def take_block(self) -> AisFileData:
+        """The positions, static reports and counts decoded since the last call."""
+        p, s = self.cols.pos, self.cols.static
+        positions = AisRecords.from_columns(len(p["mmsi"]), **p)
+        static = StaticReports(s["mmsi"], s["t"], s["draught"], s["length"], s["ship_type"])
+        block = AisFileData(positions, static, self.summary)
+        self.cols, self.summary = _Columns(), ReadSummary()
+        return block
 
 
-def read_nmea(path: str | Path) -> AisFileData:
-    """One NMEA file (plain or .gz): its positions, static reports and a summary."""
-    path = Path(path)
-    summary = ReadSummary(files=[str(path)])
-    cols = decode_lines(open_text_lines(path), summary)
-    p, s = cols.pos, cols.static
-    positions = AisRecords.from_columns(len(p["mmsi"]), **p)
-    static = StaticReports(s["mmsi"], s["t"], s["draught"], s["length"], s["ship_type"])
-    return AisFileData(positions, static, summary)
+def iter_nmea_blocks(piece: AisPiece, chunk_bytes: int = CHUNK_BYTES) -> Iterator[AisFileData]:
+    """The piece's messages in blocks. A byte range after the file's start is entered WARMUP_BYTES
+    early so that the fragments and timestamp lines just before it are known: a message belongs to
+    the piece holding the line that completes it."""
+    decoder = NmeaDecoder()
+    if piece.start > 0:
+        warmup = dataclasses.replace(piece, start=max(0, piece.start - WARMUP_BYTES), end=piece.start)
+        for chunk in text_chunks(warmup, WARMUP_BYTES):
+            decoder.feed(_from_first_message(chunk.data.splitlines()), owned=False)
+    for chunk in text_chunks(piece, chunk_bytes):
+        decoder.feed(chunk.data.splitlines())
+        if chunk.corrupt:
+            decoder.summary.corrupt_blocks += 1
+            decoder.summary.skipped_bytes += max(0, piece.size - chunk.input_bytes)
+        block = decoder.take_block()
+        block.input_bytes = chunk.input_bytes
+        yield block
+    if piece.end < 0:  # the stream's end: fragments still waiting are incomplete messages
+        decoder.finish()
+        yield decoder.take_block()
+
+
+def _from_first_message(lines: list[bytes]) -> list[bytes]:
+    """The lines from the first one that is not a message's later fragment (the warm-up may start
+    in the middle of a multi-sentence message whose first fragment is further back)."""
+    for k, line in enumerate(lines):
+        fields = line.split(b"\\")[-1].split(b",")
+        if not (line.strip().startswith((b"!", b"\\")) and len(fields) > 2 and fields[2] not in (b"1", b"")):
+            return lines[k:]
+    return []

@@ -94,6 +94,12 @@ class AisRecords:
         return int(np.unique(self.mmsi).size)
 
 
+STATIC_FIELDS = ("draught", "length", "ship_type")
+SECONDS_PER_DAY = 86_400.0
+_UNTIMED_REPORT_DAY = -(2**31)  # an untimed report is older than every timed one
+_UNTIMED_POSITION_DAY = 2**31 - 1  # an untimed position takes the vessel's latest day
+
+
 @dataclass
 class StaticReports:
     """Static and voyage data (type 5, type 24, CSV columns): one row per report, NaN/0 unknown."""
@@ -105,63 +111,129 @@ class StaticReports:
     ship_type: np.ndarray
 
     def __post_init__(self) -> None:
-        for name in ("mmsi", "t", "draught", "length", "ship_type"):
+        for name in ("mmsi", "t", *STATIC_FIELDS):
             setattr(self, name, np.ascontiguousarray(getattr(self, name), dtype=_DTYPES[name]))
 
     @classmethod
     def empty(cls) -> StaticReports:
-        return cls(*(np.empty(0, _DTYPES[n]) for n in ("mmsi", "t", "draught", "length", "ship_type")))
+        return cls(*(np.empty(0, _DTYPES[n]) for n in ("mmsi", "t", *STATIC_FIELDS)))
 
     @classmethod
     def concatenate(cls, parts: list[StaticReports]) -> StaticReports:
         if not parts:
             return cls.empty()
-        return cls(
-            *(
-                np.concatenate([getattr(p, n) for p in parts])
-                for n in ("mmsi", "t", "draught", "length", "ship_type")
-            )
+        return cls(*(np.concatenate([getattr(p, n) for p in parts]) for n in ("mmsi", "t", *STATIC_FIELDS)))
+
+    def __len__(self) -> int:
+        return len(self.mmsi)
+
+    def timeline(self, name: str) -> VesselTimeline:
+        """The vessel-day timeline of one static field (see VesselTimeline for the rule)."""
+        return VesselTimeline.from_reports(self.mmsi, self.t, getattr(self, name))
+
+
+def report_days(t: np.ndarray, untimed: int) -> np.ndarray:
+    """UTC day numbers (days since 1970-01-01) of POSIX times; `untimed` where t is NaN."""
+    days = np.full(len(t), untimed, np.int64)
+    timed = np.isfinite(t)
+    days[timed] = np.floor(t[timed] / SECONDS_PER_DAY)
+    return days
+
+
+@dataclass
+class VesselTimeline:
+    """One static field per vessel and UTC day: the rule that joins static data to positions.
+
+    A vessel's value on a day is the smallest it reported that day (a vessel that changes its
+    draught in port counts as the lighter one for that day: conservative for the deep-draught
+    densities). A position takes the value of its own day, else of the vessel's latest earlier day
+    with a report, else of its first later one. Reports without a time count as older than every
+    timed one; positions without a time take the vessel's latest day.
+
+    Smallest-per-day is associative and commutative, so timelines of any split of the input,
+    read in any order, merge into the same timeline: the join does not depend on how files are
+    cut into blocks or which worker reads them. Memory is one entry per vessel and day with a report.
+    """
+
+    mmsi: np.ndarray  # uint32, sorted
+    day: np.ndarray  # int64, sorted within each vessel
+    value: np.ndarray  # the field's dtype
+    _cached_index: tuple | None = field(default=None, init=False, repr=False, compare=False)
+
+    @classmethod
+    def from_reports(cls, mmsi: np.ndarray, t: np.ndarray, values: np.ndarray) -> VesselTimeline:
+        known = ~np.isnan(values) if values.dtype.kind == "f" else values != 0
+        return cls._smallest_per_day(mmsi[known], report_days(t[known], _UNTIMED_REPORT_DAY), values[known])
+
+    @classmethod
+    def _smallest_per_day(cls, mmsi: np.ndarray, day: np.ndarray, value: np.ndarray) -> VesselTimeline:
+        order = np.lexsort((value, day, mmsi))
+        mmsi, day, value = mmsi[order], day[order], value[order]
+        first = np.ones(len(mmsi), bool)  # the first row of each (vessel, day) holds its smallest value
+        first[1:] = (mmsi[1:] != mmsi[:-1]) | (day[1:] != day[:-1])
+        return cls(mmsi[first].astype(np.uint32), day[first], value[first])
+
+    @classmethod
+    def concatenate(cls, parts: list[VesselTimeline]) -> VesselTimeline:
+        """The timeline of all the parts' reports together."""
+        if not parts:
+            return cls(np.empty(0, np.uint32), np.empty(0, np.int64), np.empty(0))
+        return cls._smallest_per_day(
+            np.concatenate([p.mmsi for p in parts]),
+            np.concatenate([p.day for p in parts]),
+            np.concatenate([p.value for p in parts]),
         )
 
     def __len__(self) -> int:
         return len(self.mmsi)
 
-    def latest_per_vessel(self) -> dict[str, tuple[np.ndarray, np.ndarray]]:
-        """For each field, (mmsi, value) of the latest report per vessel that knows the field.
+    def vessels(self) -> np.ndarray:
+        """The distinct MMSI with a value (sorted)."""
+        return self._index()[0]
 
-        Reports without a time count as older than any timed one; among equal times the later
-        row in the input wins.
+    def _index(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(distinct MMSI, index of each one's first entry, sorted int64 key of every entry).
+
+        The key holds the vessel's slot in its high bits and the day (offset to >= 0) in the low 32.
         """
-        t = np.where(np.isnan(self.t), -np.inf, self.t)
-        order = np.lexsort((np.arange(len(self)), t, self.mmsi))  # by mmsi, then time, then row
-        latest = {}
-        for name in ("draught", "length", "ship_type"):
-            values = getattr(self, name)[order]
-            mmsi = self.mmsi[order]
-            known = ~np.isnan(values) if values.dtype.kind == "f" else values != 0
-            mmsi, values = mmsi[known], values[known]
-            last = np.r_[mmsi[1:] != mmsi[:-1], True] if len(mmsi) else np.zeros(0, bool)
-            latest[name] = (mmsi[last], values[last])
-        return latest
+        if self._cached_index is None:
+            starts = (
+                np.flatnonzero(np.r_[True, self.mmsi[1:] != self.mmsi[:-1]])
+                if len(self)
+                else np.zeros(0, int)
+            )
+            slots = np.repeat(np.arange(len(starts)), np.diff(np.r_[starts, len(self)]))
+            self._cached_index = (self.mmsi[starts], starts, (slots << 32) | (self.day + 2**31))
+        return self._cached_index
+
+    def lookup(self, mmsi: np.ndarray, t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(value, found) for positions (mmsi, t); value is undefined where not found."""
+        vessels, starts, entry_key = self._index()
+        if len(mmsi) == 0 or len(vessels) == 0:
+            return np.zeros(len(mmsi), self.value.dtype), np.zeros(len(mmsi), bool)
+        slot = np.minimum(np.searchsorted(vessels, mmsi), len(vessels) - 1)
+        found = vessels[slot] == mmsi
+        query_key = (slot.astype(np.int64) << 32) | (report_days(t, _UNTIMED_POSITION_DAY) + 2**31)
+        at_or_before = np.searchsorted(entry_key, query_key, side="right") - 1
+        first = starts[slot]
+        index = np.where(at_or_before >= first, at_or_before, first)  # else the vessel's first later day
+        return self.value[index], found
 
 
 def join_static(records: AisRecords, static: StaticReports) -> AisRecords:
     """Fill each position's unknown draught, length and ship type from its vessel's static data.
 
-    History policy: the latest static report of the vessel anywhere in the inputs applies to all of
-    its positions, also those sent before that report (a vessel's draught rarely changes within a
-    file, and the first minutes of a file would otherwise lose every vessel whose type 5 comes
-    later; type 5 is sent only every 6 minutes). A value the position row carries itself (CSV
-    formats) is kept.
+    The rule is VesselTimeline's: the vessel's smallest value of the position's UTC day, else of
+    its latest earlier day with a report, else of its first later one. A value the position row
+    carries itself (CSV formats) is kept.
     """
     filled = {}
-    for name, (mmsi, values) in static.latest_per_vessel().items():
+    for name in STATIC_FIELDS:
         column = getattr(records, name).copy()  # never write into the caller's arrays
-        if len(mmsi):
-            unknown = np.isnan(column) if column.dtype.kind == "f" else column == 0
-            pos = np.minimum(np.searchsorted(mmsi, records.mmsi), len(mmsi) - 1)
-            found = unknown & (mmsi[pos] == records.mmsi)
-            column[found] = values[pos[found]]
+        unknown = np.isnan(column) if column.dtype.kind == "f" else column == 0
+        values, found = static.timeline(name).lookup(records.mmsi[unknown], records.t[unknown])
+        target = np.flatnonzero(unknown)[found]
+        column[target] = values[found]
         filled[name] = column
     return AisRecords(**{**records.columns(), **filled})
 
@@ -178,6 +250,8 @@ class ReadSummary:
     other_messages: int = 0  # decoded messages of other types (base stations, aids to navigation, ...)
     other_sentences: int = 0  # well-formed non-AIS sentences ($PSTT, $PFEC, ...), ignored
     incomplete: int = 0  # multi-sentence messages whose fragments never all arrived
+    corrupt_blocks: int = 0  # blocks that could not be read at all (truncated or damaged), skipped
+    skipped_bytes: int = 0  # bytes of input in those blocks
     message_types: dict[int, int] = field(default_factory=dict)  # AIS message type -> count
     files: list[str] = field(default_factory=list)
     vessels: int = 0  # distinct MMSI among the kept positions (set once the files are joined)
@@ -202,11 +276,24 @@ class ReadSummary:
 
 @dataclass
 class AisFileData:
-    """One file's content: positions (own static columns only), its static reports, its summary."""
+    """A file's or a block's content: positions (own static columns only), static reports, summary."""
 
     positions: AisRecords
     static: StaticReports
     summary: ReadSummary
+    input_bytes: int = 0  # input bytes read for it (compressed bytes for compressed files)
+
+    @classmethod
+    def concatenate(cls, parts: list[AisFileData]) -> AisFileData:
+        summary = ReadSummary()
+        for part in parts:
+            summary = summary.merge(part.summary)
+        return cls(
+            AisRecords.concatenate([p.positions for p in parts]),
+            StaticReports.concatenate([p.static for p in parts]),
+            summary,
+            sum(p.input_bytes for p in parts),
+        )
 
 
 def file_data_from_records(records: AisRecords, summary: ReadSummary) -> AisFileData:
