@@ -12,7 +12,8 @@ from data_paths import shared_data
 from garrt_ais_sim.ais_parquet import write_parquet
 from garrt_ais_sim.ais_readers import read_ais
 from garrt_planner.cli import main
-from garrt_planner.density.build import DensityParams, build_density_grid_from_files
+from garrt_planner.density.params import DensityParams
+from garrt_planner.density.stream import build_density_grid_from_files
 from garrt_planner.density.dask_engine import build_density_grids_dask
 from garrt_planner.density.grid import DensityGrid
 

@@ -33,13 +33,10 @@ def test_lookups_reproduce_a_plane_and_are_zero_outside():
     north = rng.uniform(-100, 300, 500)
     expected = (0.5 + 0.001 * east + 0.0005 * north) * scale
     np.testing.assert_allclose(grid.values_at(east, north), expected, atol=1e-6)
-    single = [grid.value_at(float(e), float(n)) for e, n in zip(east, north, strict=True)]
-    np.testing.assert_allclose(single, expected, atol=1e-6)
     outside_e = np.array([-200.5, 400.5, 0.0, 0.0])
     outside_n = np.array([0.0, 0.0, -100.5, 300.5])
     assert np.all(grid.values_at(outside_e, outside_n) == 0)
-    assert all(grid.value_at(e, n) == 0 for e, n in zip(outside_e, outside_n, strict=True))
-    assert grid.value_at(400.0, 300.0) == pytest.approx(1.0, abs=1e-6)  # the far corner is inside
+    assert grid.values_at(400.0, 300.0) == pytest.approx(1.0, abs=1e-6)  # the far corner is inside
 
 
 def test_edge_cost_matches_the_integral_of_one_minus_f():
@@ -57,8 +54,6 @@ def test_edge_cost_matches_the_integral_of_one_minus_f():
         (10.0, 10.0, 10.0, 10.0),
         (-190, 290, 390, -90),
     ]
-    for seg in segments:
-        assert grid.edge_cost(*seg) == pytest.approx(exact(*seg), abs=1e-4)
     starts = np.array([s[:2] for s in segments])
     ends = np.array([s[2:] for s in segments])
     np.testing.assert_allclose(grid.edge_costs(starts, ends), [exact(*s) for s in segments], atol=1e-4)
@@ -73,8 +68,9 @@ def test_edge_cost_on_a_bump_is_accurate_to_the_grid():
     e0, n0, e1, n1 = 100.0, 100.0, 900.0, 700.0
     s = np.linspace(0.0, 1.0, 200_001)
     fine = np.trapezoid(1.0 - grid.values_at(e0 + s * (e1 - e0), n0 + s * (n1 - n0)), s) * 1000.0
-    assert grid.edge_cost(e0, n0, e1, n1) == pytest.approx(fine, abs=0.05)
-    assert grid.edge_cost(e0, n0, e1, n1) < 1000.0 - 50.0  # the lane is worth about 25*sqrt(2 pi)*1.25 m
+    cost = grid.edge_costs(np.array([[e0, n0]]), np.array([[e1, n1]]))[0]
+    assert cost == pytest.approx(fine, abs=0.05)
+    assert cost < 1000.0 - 50.0  # the lane is worth about 25*sqrt(2 pi)*1.25 m
 
 
 def test_npz_round_trip_and_format(tmp_path):
@@ -106,8 +102,16 @@ def test_bad_grids_and_files_are_clear_errors(tmp_path):
         DensityGrid.load_npz(other)
 
 
-def test_batch_and_single_edge_costs_agree_on_mixed_lengths_and_the_grid_border():
-    """One batch of short, long, zero-length, border-crossing and outside segments."""
+def _fine_quadrature(grid: DensityGrid, start: np.ndarray, end: np.ndarray, samples: int = 20_001) -> float:
+    """Integral of (1 - F) ds by a fine trapezoid over scipy's bilinear lookup (values_at)."""
+    s = np.linspace(0.0, 1.0, samples)
+    f = grid.values_at(start[0] + s * (end[0] - start[0]), start[1] + s * (end[1] - start[1]))
+    return float(np.trapezoid(1.0 - f, s) * np.hypot(*(end - start)))
+
+
+def test_edge_costs_on_mixed_lengths_and_the_grid_border_match_fine_quadrature():
+    """One batch of short, long, zero-length, border-crossing and outside segments against an
+    independent fine quadrature of the same bilinear F."""
     north = np.arange(0.0, 1000.0, 10.0)
     east = np.arange(0.0, 800.0, 10.0)
     rng = np.random.default_rng(7)
@@ -118,16 +122,14 @@ def test_batch_and_single_edge_costs_agree_on_mixed_lengths_and_the_grid_border(
     starts = rng.uniform(-200.0, 1100.0, (300, 2))
     ends = starts + rng.normal(0.0, 150.0, (300, 2)) * rng.choice([0.0, 0.1, 1.0, 5.0], (300, 1))
     batch = grid.edge_costs(starts, ends)
-    single = [grid.edge_cost(*s, *e) for s, e in zip(starts, ends, strict=True)]
-    np.testing.assert_allclose(batch, single, rtol=1e-10, atol=1e-8)
     lengths = np.hypot(*(ends - starts).T)
+    fine = np.array([_fine_quadrature(grid, s, e) for s, e in zip(starts, ends, strict=True)])
+    # the trapezoid at half a cell misses at most the bilinear kinks between its samples, and the
+    # step of F to 0 at the grid's border falls between two samples: half a sample's length
+    border = 0.5 * grid.resolution_m * 0.5
+    np.testing.assert_allclose(batch, fine, atol=border + 1e-3, rtol=2e-3)
+    inside = np.all((starts >= 0) & (ends >= 0) & (starts <= [790, 990]) & (ends <= [790, 990]), axis=1)
+    assert np.all(np.abs(batch - fine)[inside] <= 0.05 + 1e-3 * lengths[inside])
     assert np.all(batch <= lengths + 1e-9) and np.all(batch >= -1e-9)
     outside = grid.edge_costs(np.array([[-500.0, -500.0]]), np.array([[-100.0, -300.0]]))
     assert outside[0] == pytest.approx(math.hypot(400.0, 200.0))  # F = 0 outside: full discomfort
-    # additive: a segment costs what its two halves cost, to the trapezoid's accuracy where F is
-    # continuous (inside the grid; F drops to 0 at its border)
-    inside = np.all((starts >= 0) & (ends >= 0) & (starts <= [790, 990]) & (ends <= [790, 990]), axis=1)
-    assert inside.sum() > 100
-    mid = 0.5 * (starts + ends)
-    halves = grid.edge_costs(starts, mid) + grid.edge_costs(mid, ends)
-    np.testing.assert_allclose(halves[inside], batch[inside], rtol=1e-3, atol=0.05)

@@ -18,13 +18,13 @@ from garrt_planner.density.build import (
     DensityParams,
     GridSpec,
     build_density_grid,
-    cached_density_grid,
     filter_records,
     kde_grid,
     select_bandwidth,
     smooth,
 )
 from garrt_planner.density.grid import DensityGrid
+from garrt_planner.density.stream import cached_density_grid
 
 DMA_SAMPLE = "ais/dma_ais-sample_20131112_1200-1205.nmea.gz"
 GREAT_BELT = (10.6, 55.0, 11.3, 55.7)  # lon_min, lat_min, lon_max, lat_max

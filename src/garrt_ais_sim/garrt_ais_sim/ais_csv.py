@@ -143,15 +143,18 @@ def iter_csv_blocks(
     wanted = [f for f in layout.fmt.columns if f in fields or f in ("mmsi", "lat", "lon")]
     if layout.fmt is DMA_FORMAT:
         wanted.append("mobile")
+    done = 0
     for chunk in text_chunks(piece, chunk_bytes, skip_first_line=True):
+        done += chunk.input_bytes
         summary = ReadSummary()
-        table = _parse_chunk(chunk.data, layout, wanted, summary, threads) if chunk.data.strip() else None
-        if table is None and chunk.data.strip():
+        blank = len(chunk.data) < 4096 and not chunk.data.strip()
+        table = None if blank else _parse_chunk(chunk.data, layout, wanted, summary, threads)
+        if table is None and not blank:
             summary.corrupt_blocks += 1
             summary.skipped_bytes += len(chunk.data)
         if chunk.corrupt:
             summary.corrupt_blocks += 1
-            summary.skipped_bytes += max(0, piece.size - chunk.input_bytes)
+            summary.skipped_bytes += max(0, piece.size - done)
         block = _block_of(table, layout, wanted, summary) if table is not None else _empty_block(summary)
         block.input_bytes = chunk.input_bytes
         yield block

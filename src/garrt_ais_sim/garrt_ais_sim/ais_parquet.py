@@ -60,9 +60,10 @@ def write_parquet(records: AisRecords, path: str | Path, row_group_rows: int | N
 
 
 def parquet_row_groups(path: str | Path) -> list[int]:
-    """Compressed bytes of each row group (InputError for a file that is no readable Parquet)."""
+    """Stored (compressed) bytes of each row group (InputError for a file that is no readable Parquet)."""
     metadata = _open(path).metadata
-    return [metadata.row_group(i).total_byte_size for i in range(metadata.num_row_groups)]
+    groups = [metadata.row_group(i) for i in range(metadata.num_row_groups)]
+    return [sum(g.column(c).total_compressed_size for c in range(g.num_columns)) for g in groups]
 
 
 def _open(path: str | Path) -> pq.ParquetFile:

@@ -167,11 +167,13 @@ class VesselTimeline:
 
     @classmethod
     def _smallest_per_day(cls, mmsi: np.ndarray, day: np.ndarray, value: np.ndarray) -> VesselTimeline:
-        order = np.lexsort((value, day, mmsi))
-        mmsi, day, value = mmsi[order], day[order], value[order]
-        first = np.ones(len(mmsi), bool)  # the first row of each (vessel, day) holds its smallest value
-        first[1:] = (mmsi[1:] != mmsi[:-1]) | (day[1:] != day[:-1])
-        return cls(mmsi[first].astype(np.uint32), day[first], value[first])
+        key = (mmsi.astype(np.int64) << 32) | (day + 2**31)  # by vessel, then day
+        order = np.argsort(key, kind="stable")
+        key, value = key[order], value[order]
+        starts = np.flatnonzero(np.r_[True, key[1:] != key[:-1]]) if len(key) else np.zeros(0, np.intp)
+        smallest = np.minimum.reduceat(value, starts) if len(key) else value
+        key = key[starts]
+        return cls((key >> 32).astype(np.uint32), (key & 0xFFFFFFFF) - 2**31, smallest)
 
     @classmethod
     def concatenate(cls, parts: list[VesselTimeline]) -> VesselTimeline:

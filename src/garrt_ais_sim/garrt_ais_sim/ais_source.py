@@ -102,7 +102,7 @@ class TextChunk:
     """Whole lines of a piece and the input bytes they account for (for progress)."""
 
     data: bytes
-    input_bytes: int
+    input_bytes: int  # of this chunk
     corrupt: bool = False  # the stream broke off after this chunk (truncated or damaged)
 
 
@@ -118,24 +118,28 @@ def text_chunks(piece: AisPiece, chunk_bytes: int, skip_first_line: bool = False
         position = _enter(stream, piece.start)
         if skip_first_line and position == 0:
             position += _skip_header(stream)
-        progress = _progress_of(piece, stream)
-        carry = b""
+        done_at = _progress_of(piece, stream)
+        done = 0
+
+        def progress(position: int) -> int:
+            nonlocal done
+            now = done_at(position)
+            step, done = now - done, now
+            return step
+
         while True:
             data, broken = _read_some(stream, chunk_bytes, end, position)
-            position += len(data)
-            buffer = carry + data
             if broken:  # the partial last line is lost with the rest of the stream
-                yield TextChunk(buffer[: buffer.rfind(b"\n") + 1], progress(position), corrupt=True)
+                yield TextChunk(data[: data.rfind(b"\n") + 1], progress(position + len(data)), corrupt=True)
                 return
-            if not data or (end is not None and position >= end):
-                if end is not None and buffer and not buffer.endswith(b"\n"):
-                    buffer += stream.readline()  # the line holding byte end - 1 belongs here
-                yield TextChunk(buffer, progress(position))
+            if data and not data.endswith(b"\n"):
+                data += stream.readline()  # whole lines; past `end`, the line holding byte end - 1
+            position += len(data)
+            last = not data or (end is not None and position >= end)
+            if data:
+                yield TextChunk(data, progress(position))
+            if last:
                 return
-            cut = buffer.rfind(b"\n") + 1
-            buffer, carry = buffer[:cut], buffer[cut:]
-            if buffer:
-                yield TextChunk(buffer, progress(position))
 
 
 def _enter(stream: BinaryIO, start: int) -> int:

@@ -18,7 +18,7 @@ import numpy as np
 
 from garrt_enc.errors import InputError
 from garrt_enc.local_frame import LocalFrame
-from garrt_planner.planning.scenario import DENSITY_PAD_BANDWIDTHS, Scenario, density_origin
+from garrt_planner.planning.scenario import DENSITY_DEFAULTS, DENSITY_PAD_BANDWIDTHS, Scenario, density_origin
 
 # The goal counts as reached within this many own-ship lengths (and the route's waypoints use it
 # as their acceptance radius): about the advance of a turn of a ship at its minimum turning radius.
@@ -82,7 +82,7 @@ def map_frame(scenario: Scenario) -> LocalFrame:
 def density_bbox(chart_bounds: tuple[float, float, float, float], scenario: Scenario) -> list[float]:
     """The density region R: the chart (or its geofilter) grown by DENSITY_PAD_BANDWIDTHS bandwidths."""
     box = list(scenario.chart.get("geofilter") or chart_bounds)
-    bandwidth_m = scenario.density["bandwidth_m"] if scenario.density else 200.0
+    bandwidth_m = (scenario.density or DENSITY_DEFAULTS)["bandwidth_m"]
     pad_lat = DENSITY_PAD_BANDWIDTHS * bandwidth_m / 111_320.0
     pad_lon = pad_lat / max(math.cos(math.radians(0.5 * (box[1] + box[3]))), 1e-6)
     return [float(v) for v in (box[0] - pad_lon, box[1] - pad_lat, box[2] + pad_lon, box[3] + pad_lat)]
@@ -121,10 +121,10 @@ def density_parameters(
     else:
         grid["ais_paths"] = [str(p) for p in (density_ais or density["ais"])]
         grid["bbox"] = density_bbox(chart_bounds, scenario)
-        grid["bandwidth_m"] = float(density.get("bandwidth_m", 200.0))
-        grid["resolution_m"] = float(density.get("resolution_m", 50.0))
-        if "sog_kn" in density:
-            grid["sog_min_kn"], grid["sog_max_kn"] = (float(v) for v in density["sog_kn"])
+        settings = {**DENSITY_DEFAULTS, **density}
+        grid["bandwidth_m"] = float(settings["bandwidth_m"])
+        grid["resolution_m"] = float(settings["resolution_m"])
+        grid["sog_min_kn"], grid["sog_max_kn"] = (float(v) for v in settings["sog_kn"])
     if cache_dir is not None:
         grid["cache_dir"] = str(cache_dir)
     return grid

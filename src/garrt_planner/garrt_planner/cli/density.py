@@ -1,42 +1,53 @@
 """`garrt density`: historical AIS -> normalised kernel density grid (npz), optionally the paper's Fig. 3.
 
-Prints one JSON object: what was read, what each filter kept, the grid and the timings.
+The archive is streamed (bounded memory, see density/stream.py) in one process or on a dask
+cluster; progress goes to stderr. Prints one JSON object: what was read, what each filter kept,
+the grid and the timings.
 """
 
 from __future__ import annotations
 
 import argparse
 import json
-import sys
 import time
 from pathlib import Path
 
 from garrt_ais_sim.ais_records import KNOT_M_S
 from garrt_enc.errors import InputError
-from garrt_planner.density.build import BANDWIDTH_SELECTORS, SOG_MAX_KN, SOG_MIN_KN, DensityParams
+from garrt_planner.density.dask_engine import LOCAL_WORKERS
 from garrt_planner.density.grid import inputs_key
+from garrt_planner.density.params import (
+    BANDWIDTH_SELECTORS,
+    DensityParams,
+    default_sog_range_kn,
+    density_defaults,
+)
+
+PLOT_SAMPLE = 200_000  # positions drawn in the figure's first panel (a uniform random sample)
 
 
 def register(parser: argparse.ArgumentParser) -> None:
+    defaults = density_defaults()
+    sog_min_kn, sog_max_kn = default_sog_range_kn()
     parser.add_argument(
-        "inputs", nargs="+", metavar="AIS_FILE", help="NMEA (.gz), DMA/MarineCadastre CSV, Parquet, bag"
-    )
+        "inputs", nargs="+", metavar="AIS_FILE",
+        help="NMEA, DMA/MarineCadastre CSV (plain, .gz or .zip), Parquet/GeoParquet, bag",
+    )  # fmt: skip
     parser.add_argument("--bbox", nargs=4, type=float, required=True, metavar=("LON_MIN", "LAT_MIN", "LON_MAX", "LAT_MAX"),
                         help="region R in degrees")  # fmt: skip
+    parser.add_argument("--min-draught", type=float, default=defaults["min_draught_m"], metavar="D",
+                        help=f"draught D [m] (default {defaults['min_draught_m']:g})")  # fmt: skip
     parser.add_argument(
-        "--min-draught", type=float, default=0.0, metavar="D", help="draught D [m] (default 0)"
+        "--sog-min", type=float, default=sog_min_kn, metavar="KN", help=f"default {sog_min_kn:g} kn (paper)"
     )
     parser.add_argument(
-        "--sog-min", type=float, default=SOG_MIN_KN, metavar="KN", help="default 0.5 kn (paper)"
+        "--sog-max", type=float, default=sog_max_kn, metavar="KN", help=f"default {sog_max_kn:g} kn (paper)"
     )
-    parser.add_argument(
-        "--sog-max", type=float, default=SOG_MAX_KN, metavar="KN", help="default 50 kn (paper)"
-    )
-    parser.add_argument("--bandwidth", nargs="+", default=["100"], metavar="M",
-                        help=f"h [m], or H_NORTH H_EAST [m], or one of {', '.join(BANDWIDTH_SELECTORS)} (default 100)")  # fmt: skip
-    parser.add_argument(
-        "--resolution", type=float, default=25.0, metavar="M", help="cell size [m] (default 25)"
-    )
+    parser.add_argument("--bandwidth", nargs="+", default=[str(defaults["bandwidth_m"])], metavar="M",
+                        help=f"h [m], or H_NORTH H_EAST [m], or one of {', '.join(BANDWIDTH_SELECTORS)} "
+                        f"(default {defaults['bandwidth_m']:g}; a selector reads all positions into memory)")  # fmt: skip
+    parser.add_argument("--resolution", type=float, default=defaults["resolution_m"], metavar="M",
+                        help=f"cell size [m] (default {defaults['resolution_m']:g})")  # fmt: skip
     parser.add_argument("--origin", nargs=2, type=float, metavar=("LAT", "LON"),
                         help="origin of the chart's local frame (default: bbox centre, as garrt chart uses)")  # fmt: skip
     parser.add_argument("--out", type=Path, required=True, metavar="GRID.npz")
@@ -46,10 +57,16 @@ def register(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         "--chart", nargs="+", type=Path, metavar="CELL", help="chart cell(s) drawn under the plot"
     )
-    parser.add_argument("--engine", choices=("numpy", "dask"), default="numpy")
+    parser.add_argument("--engine", choices=("numpy", "dask"), default="numpy",
+                        help="numpy: one process on all cores; dask: a cluster (default numpy)")  # fmt: skip
+    parser.add_argument("--scheduler", metavar="ADDR",
+                        help="a running dask scheduler, e.g. tcp://host:8786 (default: a LocalCluster)")  # fmt: skip
+    parser.add_argument("--workers", type=int, default=LOCAL_WORKERS, metavar="N",
+                        help=f"worker processes of the LocalCluster (default {LOCAL_WORKERS})")  # fmt: skip
     parser.add_argument(
-        "--scheduler", metavar="ADDR", help="dask.distributed scheduler (default: a LocalCluster)"
+        "--dashboard", action="store_true", help="serve the dask dashboard and print its address"
     )
+    parser.add_argument("--quiet", action="store_true", help="no progress on stderr")
 
 
 def _bandwidth(values: list[str]) -> float | tuple[float, float] | str:
@@ -91,22 +108,30 @@ def run(args: argparse.Namespace) -> int:
     )
     draughts = _plot_draughts(args.min_draught) if args.plot else [args.min_draught]
     variants = [DensityParams(**{**params.as_dict(), "min_draught_m": d}) for d in draughts]
+    if args.workers < 1:
+        raise InputError(f"--workers must be at least 1, got {args.workers}")
+    if args.engine == "numpy" and (args.scheduler or args.dashboard or args.workers != LOCAL_WORKERS):
+        raise InputError("--scheduler, --workers and --dashboard need --engine dask")
     start = time.perf_counter()
-    print(f"garrt density: reading {len(inputs)} file(s), engine {args.engine}", file=sys.stderr)
+    sample = PLOT_SAMPLE if args.plot else 0
     if args.engine == "dask":
         from garrt_planner.density.dask_engine import build_density_grids_dask
 
-        grids, report = build_density_grids_dask(inputs, variants, scheduler=args.scheduler)
-        positions = None
+        grids, report = build_density_grids_dask(inputs, variants, scheduler=args.scheduler, workers=args.workers,
+                                                 dashboard=args.dashboard, progress=not args.quiet,
+                                                 sample_size=sample)  # fmt: skip
     else:
-        grids, report, positions = _build_numpy(inputs, variants)
+        from garrt_planner.density.stream import build_density_grids
+
+        grids, report = build_density_grids(inputs, variants, progress=not args.quiet, sample_size=sample)
+    read_s = time.perf_counter() - start
     grid = grids[draughts.index(args.min_draught)]
     grid.metadata["inputs_key"] = inputs_key(inputs, variants[draughts.index(args.min_draught)].as_dict())
     grid.save_npz(args.out)
     timings = dict(report["timings_s"])
     if args.plot:
         plot_start = time.perf_counter()
-        _plot(grids, args, positions)
+        _plot(grids, args, report["sample"], report["kept"][0]["in_speed_range"])
         timings["plot"] = time.perf_counter() - plot_start
     timings["total"] = time.perf_counter() - start
     summary = report["summary"]
@@ -117,6 +142,8 @@ def run(args: argparse.Namespace) -> int:
         "vessels": summary["vessels"],
         "garbled": summary["garbled"],
         "static_reports": summary["static_reports"],
+        "corrupt_blocks": summary["corrupt_blocks"],
+        "skipped_bytes": summary["skipped_bytes"],
         "kept": report["kept"][draughts.index(args.min_draught)],
         "grid_shape": list(grid.values.shape),
         "resolution_m": grid.resolution_m,
@@ -124,6 +151,7 @@ def run(args: argparse.Namespace) -> int:
         "origin_deg": [grid.origin_lat, grid.origin_lon],
         "min_draught_m": grid.min_draught_m,
         "engine": args.engine,
+        "rows_per_s": round(report["rows"] / max(read_s, 1e-9)),
         "out": str(args.out),
         "plot": str(args.plot) if args.plot else None,
         "timings_s": {k: round(v, 4) for k, v in timings.items()},
@@ -132,27 +160,7 @@ def run(args: argparse.Namespace) -> int:
     return 0
 
 
-def _build_numpy(inputs: list[Path], variants: list[DensityParams]):
-    from garrt_ais_sim.ais_readers import read_ais
-    from garrt_planner.density.build import build_density_grid, filter_records, frame_for
-
-    start = time.perf_counter()
-    records, summary = read_ais(inputs)
-    timings = {"read": time.perf_counter() - start, "kde": 0.0, "filter_project": 0.0}
-    grids, kept = [], []
-    for params in variants:
-        grid, report = build_density_grid(records, params)
-        grids.append(grid)
-        kept.append(report["kept"])
-        for name, value in report["timings_s"].items():
-            timings[name] += value
-    base = variants[0]
-    everyone = filter_records(records, base.bbox_deg, (base.sog_min_m_s, base.sog_max_m_s), 0.0).records
-    positions = frame_for(base).to_local(everyone.lon, everyone.lat)
-    return grids, {"summary": summary.as_dict(), "kept": kept, "timings_s": timings}, positions
-
-
-def _plot(grids, args: argparse.Namespace, positions) -> None:
+def _plot(grids, args: argparse.Namespace, positions, in_region_and_speed: int) -> None:
     from garrt_planner.density.plot import plot_draught_densities
 
     chart = None
@@ -162,5 +170,10 @@ def _plot(grids, args: argparse.Namespace, positions) -> None:
         chart = read_charts(args.chart)
     names = ", ".join(p.name for p in map(Path, args.inputs[:3])) + (" ..." if len(args.inputs) > 3 else "")
     plot_draught_densities(
-        grids, args.plot, positions, chart, title=f"Collective navigation experience: {names}"
+        grids,
+        args.plot,
+        positions,
+        chart,
+        title=f"Collective navigation experience: {names}",
+        positions_total=in_region_and_speed,
     )

@@ -12,70 +12,25 @@ from __future__ import annotations
 
 import math
 import time
-from collections.abc import Sequence
-from dataclasses import asdict, dataclass
-from pathlib import Path
+from dataclasses import dataclass
 
 import numpy as np
 from scipy.ndimage import convolve1d
-from scipy.signal import fftconvolve
 
-from garrt_ais_sim.ais_readers import read_ais
 from garrt_ais_sim.ais_records import KNOT_M_S, AisRecords
 from garrt_enc.errors import InputError
 from garrt_enc.local_frame import LocalFrame
-from garrt_planner.density.grid import DensityGrid, inputs_key
+from garrt_planner.density.grid import DensityGrid
+from garrt_planner.density.params import (
+    KERNEL_CUT_SIGMA,
+    SOG_MAX_KN,
+    SOG_MIN_KN,
+    DensityParams,
+)
+from garrt_planner.density.projection import RegionProjection
 
-# Speed range V of the paper (0.5 kn < SOG < 50 kn): leaves out drifting buoys, moored vessels and
-# fast rescue craft.
-SOG_MIN_KN = 0.5
-SOG_MAX_KN = 50.0
-KERNEL_CUT_SIGMA = 4.5  # kernel truncated at 4.5 bandwidths: drops 7e-6 of the mass per axis
 MAX_GRID_CELLS = 4096 * 4096
 DIRECT_KERNEL_TAPS = 64  # up to this many taps per axis a direct separable convolution beats the FFT
-BANDWIDTH_SELECTORS = ("silverman", "scott", "isj")
-
-
-@dataclass(frozen=True)
-class DensityParams:
-    """Everything that determines a density grid (besides the AIS inputs)."""
-
-    bbox_deg: tuple[float, float, float, float]  # region R: lon_min, lat_min, lon_max, lat_max
-    sog_min_m_s: float = SOG_MIN_KN * KNOT_M_S
-    sog_max_m_s: float = SOG_MAX_KN * KNOT_M_S
-    min_draught_m: float = 0.0  # D: vessels at least this deep (unknown draught excluded when D > 0)
-    bandwidth_m: float | tuple[float, float] | str = 100.0  # h, (h_north, h_east) or a selector name
-    resolution_m: float = 25.0
-    origin_deg: tuple[float, float] | None = None  # (lat, lon) of the chart's frame; default bbox centre
-    grid_bounds_m: tuple[float, float, float, float] | None = None  # east/north min/max; default the bbox
-    cut_sigma: float = KERNEL_CUT_SIGMA
-
-    def __post_init__(self) -> None:
-        lon_min, lat_min, lon_max, lat_max = self.bbox_deg
-        if not (-180 <= lon_min < lon_max <= 180 and -90 < lat_min < lat_max < 90):
-            raise InputError(
-                f"bbox must be LON_MIN LAT_MIN LON_MAX LAT_MAX with min < max, got {self.bbox_deg}"
-            )
-        if not (0 <= self.sog_min_m_s < self.sog_max_m_s):
-            raise InputError(
-                f"SOG range must satisfy 0 <= min < max, got {self.sog_min_m_s}, {self.sog_max_m_s} m/s"
-            )
-        if not (self.min_draught_m >= 0 and math.isfinite(self.min_draught_m)):
-            raise InputError(f"min draught must be >= 0 m, got {self.min_draught_m}")
-        if not (self.resolution_m > 0 and math.isfinite(self.resolution_m)):
-            raise InputError(f"resolution must be > 0 m, got {self.resolution_m}")
-        if isinstance(self.bandwidth_m, str):
-            if self.bandwidth_m not in BANDWIDTH_SELECTORS:
-                raise InputError(
-                    f"bandwidth must be metres or one of {BANDWIDTH_SELECTORS}, got {self.bandwidth_m!r}"
-                )
-        elif not all(h > 0 and math.isfinite(h) for h in np.atleast_1d(self.bandwidth_m)):
-            raise InputError(f"bandwidth must be > 0 m, got {self.bandwidth_m}")
-        if not self.cut_sigma >= 3:
-            raise InputError(f"kernel cut must be >= 3 bandwidths, got {self.cut_sigma}")
-
-    def as_dict(self) -> dict:
-        return asdict(self)
 
 
 @dataclass(frozen=True)
@@ -127,15 +82,7 @@ def filter_records(
 
     Positions of unknown draught are kept for D = 0 and excluded (and counted) for D > 0.
     """
-    lon_min, lat_min, lon_max, lat_max = bbox_deg
-    in_region = (
-        (records.lon >= lon_min)
-        & (records.lon <= lon_max)
-        & (records.lat >= lat_min)
-        & (records.lat <= lat_max)
-    )
-    sog_min, sog_max = sog_range_m_s
-    in_speed = in_region & (records.sog > sog_min) & (records.sog < sog_max)  # NaN SOG fails both
+    in_region, in_speed = region_and_speed(records.lon, records.lat, records.sog, bbox_deg, sog_range_m_s)
     if min_draught_m > 0:
         unknown = in_speed & np.isnan(records.draught)
         kept = in_speed & (records.draught >= min_draught_m)
@@ -150,6 +97,20 @@ def filter_records(
         "draught_at_least_min": int(np.count_nonzero(kept)),
     }
     return FilterResult(records.select(kept), counts)
+
+
+def region_and_speed(
+    lon: np.ndarray,
+    lat: np.ndarray,
+    sog: np.ndarray,
+    bbox_deg: tuple[float, float, float, float],
+    sog_range_m_s: tuple[float, float],
+) -> tuple[np.ndarray, np.ndarray]:
+    """Masks of the positions in region R (bounds included) and of those also in the open SOG range V."""
+    lon_min, lat_min, lon_max, lat_max = bbox_deg
+    in_region = (lon >= lon_min) & (lon <= lon_max) & (lat >= lat_min) & (lat <= lat_max)
+    sog_min, sog_max = sog_range_m_s
+    return in_region, in_region & (sog > sog_min) & (sog < sog_max)  # NaN SOG fails both
 
 
 def select_bandwidth(east: np.ndarray, north: np.ndarray, method: str) -> tuple[float, float]:
@@ -186,6 +147,18 @@ def linear_binning(east: np.ndarray, north: np.ndarray, spec: GridSpec) -> np.nd
     """Counts per cell centre, each point spread over its 4 surrounding centres bilinearly.
 
     Points outside the outermost centres are dropped (callers pad the grid by the kernel's reach).
+    Binning is additive: the counts of a set of points are the sum of the counts of its parts.
+    """
+    index, fr, fc, _ = cell_weights(east, north, spec)
+    return bin_cells(index, fr, fc, spec)
+
+
+def cell_weights(
+    east: np.ndarray, north: np.ndarray, spec: GridSpec
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray | None]:
+    """(flat cell index, row fraction, column fraction) of the points inside the outermost cell
+    centres, and the mask of those points (None when all are inside).
+
     Cell coordinates are float32 (a 4096-cell grid still resolves 1/4000 of a cell): half the memory
     traffic of float64, which is what this loop over millions of points is bound by. The cell index
     is built as intp and the weights as float64, the types np.bincount works in: it would otherwise
@@ -196,6 +169,7 @@ def linear_binning(east: np.ndarray, north: np.ndarray, spec: GridSpec) -> np.nd
     r *= inv
     c = np.subtract(east, spec.east0, dtype=np.float32)
     c *= inv
+    inside = None
     if len(r) and not (r.min() >= 0 and r.max() < spec.rows - 1 and c.min() >= 0 and c.max() < spec.cols - 1):
         inside = (r >= 0) & (r < spec.rows - 1) & (c >= 0) & (c < spec.cols - 1)  # NaN is outside
         r, c = r[inside], c[inside]
@@ -203,20 +177,41 @@ def linear_binning(east: np.ndarray, north: np.ndarray, spec: GridSpec) -> np.nd
     fr, fc = r - r0, c - c0  # float64
     index = r0 * spec.cols
     index += c0
-    size = spec.rows * spec.cols
-    # Per cell, the count and the sums of fr, fc and fr*fc of its points give all four corner weights:
-    # (0,0) gets sum (1-fr)(1-fc), (0,1) sum fc(1-fr), (1,0) sum fr(1-fc), (1,1) sum fr*fc. One
-    # unweighted and three weighted bincounts instead of four weighted ones and their weight arrays.
+    return index, fr, fc, inside
+
+
+def bin_cells(index: np.ndarray, fr: np.ndarray, fc: np.ndarray, spec: GridSpec) -> np.ndarray:
+    """The bilinear counts grid (rows x cols) of points given by cell_weights."""
+    counts = np.zeros(spec.rows * spec.cols)
+    add_to_bins(counts, index, fr, fc, spec)
+    return counts.reshape(spec.rows, spec.cols)
+
+
+def add_to_bins(
+    counts: np.ndarray, index: np.ndarray, fr: np.ndarray, fc: np.ndarray, spec: GridSpec
+) -> None:
+    """Add the bilinear weights of points given by cell_weights to a flat counts grid, in place.
+
+    Many points (a third of the cells or more): per cell, the count and the sums of fr, fc and
+    fr*fc of its points give all four corner weights, (0,0) sum (1-fr)(1-fc), (0,1) sum fc(1-fr),
+    (1,0) sum fr(1-fc), (1,1) sum fr*fc: four bincounts, whose cost grows with the grid. Few points
+    (a block of a stream on a large grid): np.add.at of each corner's weights, whose cost does not.
+    """
+    size, cols = spec.rows * spec.cols, spec.cols
+    if 3 * len(index) < size:
+        np.add.at(counts, index, (1.0 - fr) * (1.0 - fc))
+        np.add.at(counts, index + 1, (1.0 - fr) * fc)
+        np.add.at(counts, index + cols, fr * (1.0 - fc))
+        np.add.at(counts, index + cols + 1, fr * fc)
+        return
     n = np.bincount(index, None, size)
     m_r = np.bincount(index, fr, size)
     m_c = np.bincount(index, fc, size)
-    fr *= fc
-    m_rc = np.bincount(index, fr, size)
-    counts = n - m_r - m_c + m_rc
+    m_rc = np.bincount(index, fr * fc, size)
+    counts += n - m_r - m_c + m_rc
     counts[1:] += (m_c - m_rc)[:-1]
-    counts[spec.cols :] += (m_r - m_rc)[: -spec.cols]
-    counts[spec.cols + 1 :] += m_rc[: -spec.cols - 1]
-    return counts.reshape(spec.rows, spec.cols)
+    counts[cols:] += (m_r - m_rc)[:-cols]
+    counts[cols + 1 :] += m_rc[: -cols - 1]
 
 
 def kernel_pad(bandwidth: tuple[float, float], resolution: float, cut_sigma: float) -> tuple[int, int]:
@@ -245,6 +240,8 @@ def smooth(
     kernel_e = np.exp(-0.5 * (np.arange(-pad_cols, pad_cols + 1) * resolution / sigma_e) ** 2)
     kernel_n, kernel_e = kernel_n / kernel_n.sum(), kernel_e / kernel_e.sum()
     if len(kernel_n) + len(kernel_e) > 2 * DIRECT_KERNEL_TAPS:
+        from scipy.signal import fftconvolve  # a second to import: only when needed
+
         return fftconvolve(counts, np.outer(kernel_n, kernel_e), mode="same")
     along_east = convolve1d(counts.astype(np.float32), kernel_e.astype(np.float32), axis=1, mode="constant")
     return convolve1d(along_east, kernel_n.astype(np.float32), axis=0, mode="constant")
@@ -364,7 +361,7 @@ def kept_positions(
     kept = filter_records(
         records, params.bbox_deg, (params.sog_min_m_s, params.sog_max_m_s), params.min_draught_m
     )
-    east, north = frame.to_local(kept.records.lon, kept.records.lat)
+    east, north = RegionProjection(frame, params.bbox_deg).to_local(kept.records.lon, kept.records.lat)
     return east, north, kept.counts
 
 
@@ -386,39 +383,3 @@ def build_density_grid(records: AisRecords, params: DensityParams) -> tuple[Dens
     timings["kde"] = time.perf_counter() - start
     grid = make_grid(density, spec, frame, bandwidth, params, len(east), {"kept": counts})
     return grid, {"kept": counts, "timings_s": timings}
-
-
-def build_density_grid_from_files(
-    paths: Sequence[str | Path], params: DensityParams
-) -> tuple[DensityGrid, dict]:
-    """read_ais + build_density_grid; the report also holds the read summary."""
-    start = time.perf_counter()
-    records, summary = read_ais(paths)
-    read_s = time.perf_counter() - start
-    grid, report = build_density_grid(records, params)
-    grid.metadata["inputs_key"] = inputs_key(paths, params.as_dict())
-    report["timings_s"] = {"read": read_s, **report["timings_s"]}
-    report["summary"] = summary.as_dict()
-    return grid, report
-
-
-def cached_density_grid(
-    cache_dir: str | Path, paths: Sequence[str | Path], params: DensityParams
-) -> tuple[DensityGrid, bool]:
-    """The grid for these AIS files and DensityParams, from cache_dir when nothing changed.
-
-    Returns (grid, reused). The key covers every input file's path, size and modification time
-    and all parameters, so a changed file or parameter builds a new grid.
-    """
-    cache_dir = Path(cache_dir)
-    key = inputs_key(paths, params.as_dict())
-    path = cache_dir / f"density-{key[:24]}.npz"
-    if path.exists():
-        try:
-            return DensityGrid.load_npz(path), True
-        except InputError:
-            pass  # a damaged cache entry is rebuilt
-    grid, _ = build_density_grid_from_files(paths, params)
-    cache_dir.mkdir(parents=True, exist_ok=True)
-    grid.save_npz(path)
-    return grid, False

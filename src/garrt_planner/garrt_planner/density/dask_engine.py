@@ -1,71 +1,49 @@
-"""The density of many AIS files on a dask.distributed cluster, identical to the single-process grid.
+"""The density of an AIS archive on a dask.distributed cluster: the streaming passes as tasks.
 
-Each worker reads its files (kept in worker memory as futures), the vessels' static reports from all
-files are merged and sent back to every worker, and each file is filtered and linearly binned onto
-the padded grid. The per-file counts are summed on the cluster and smoothed here by the same FFT
-convolution as `kde_grid`: linear binning is additive, so the result equals the one-process grid up
-to floating-point summation order.
+Each piece (a byte range, a compressed stream, some row groups) is one task running the same
+first_pass as one process does; the workers' partial densities (counts grids, filter counts,
+draught timelines) are summed on the cluster in a tree as they finish, so neither a worker nor this
+process ever holds more than a few grids and one block. The pieces that hold positions waiting for
+a draught are read again with the merged timeline, and the counts are smoothed here once. The grid
+equals the one-process grid up to the order of floating-point sums.
+
+Workers read the files by their paths, so on a cluster of several machines every worker needs the
+same paths (a shared or copied file system) and GARRT importable; start it with `dask scheduler` on
+one host and `dask worker tcp://HOST:8786 --nthreads 1` on each, and pass the scheduler's address.
 """
 
 from __future__ import annotations
 
 import sys
 import time
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from contextlib import contextmanager
 from pathlib import Path
 
-import numpy as np
-
-from garrt_ais_sim.ais_readers import read_ais_file
-from garrt_ais_sim.ais_records import AisFileData, ReadSummary, StaticReports, join_static
+from garrt_ais_sim.ais_readers import PIECE_BYTES, plan_pieces
+from garrt_ais_sim.ais_source import AisPiece
 from garrt_enc.errors import InputError
-from garrt_planner.density.build import (
-    DensityParams,
-    density_from_counts,
-    frame_for,
-    grid_spec_for,
-    kept_positions,
-    linear_binning,
-    make_grid,
-    padded_spec,
-    resolve_bandwidth,
-)
 from garrt_planner.density.grid import DensityGrid
+from garrt_planner.density.params import DensityParams
+from garrt_planner.density.progress import ReadProgress
+from garrt_planner.density.stream import (
+    BinningPlan,
+    PartialDensity,
+    PieceResult,
+    assemble,
+    first_pass,
+    merged,
+    pieces_to_read_again,
+    second_pass,
+)
 
 LOCAL_WORKERS = 2  # one per core of the target machine
-
-
-def _static_of(data: AisFileData) -> StaticReports:
-    return data.static
-
-
-def _summary_of(data: AisFileData) -> tuple[ReadSummary, np.ndarray]:
-    return data.summary, np.unique(data.positions.mmsi)
-
-
-def _bin_file(
-    data: AisFileData, static: StaticReports, params: DensityParams, bandwidth: tuple[float, float]
-):
-    """Counts of one file's N_D positions on the padded grid, and its filter counts."""
-    frame = frame_for(params)
-    east, north, counts = kept_positions(join_static(data.positions, static), params, frame)
-    padded = padded_spec(grid_spec_for(params, frame), bandwidth, params.cut_sigma)
-    return linear_binning(east, north, padded), counts
-
-
-def _sum_bins(parts: list) -> tuple[np.ndarray, dict]:
-    total = parts[0][0].copy()
-    counts = dict(parts[0][1])
-    for grid, part_counts in parts[1:]:
-        total += grid
-        for name, value in part_counts.items():
-            counts[name] += value
-    return total, counts
+REDUCE_FAN_IN = 4  # partial densities summed per reduction task
+PIECES_PER_WORKER = 4  # pieces are made small enough that each worker gets this many (balance)
 
 
 @contextmanager
-def _connected(scheduler: str | None):
+def _connected(scheduler: str | None, workers: int, dashboard: bool, report: Callable[[str], None]):
     """A client of the given scheduler, or of a new loopback LocalCluster closed afterwards."""
     from dask.distributed import Client, LocalCluster
 
@@ -75,74 +53,128 @@ def _connected(scheduler: str | None):
         except OSError as error:
             raise InputError(f"cannot reach the dask scheduler {scheduler}: {error}") from error
         with client:
+            if dashboard:
+                report(f"dask dashboard: {client.dashboard_link}")
             yield client
         return
     with (
         LocalCluster(
-            n_workers=LOCAL_WORKERS,
+            n_workers=workers,
             threads_per_worker=1,
             processes=True,
             host="127.0.0.1",
-            dashboard_address=None,
+            dashboard_address="127.0.0.1:8787" if dashboard else None,
         ) as cluster,
         Client(cluster) as client,
     ):
+        if dashboard:
+            report(f"dask dashboard: {cluster.dashboard_link}")
         yield client
 
 
-def build_density_grids_dask(
-    paths: Sequence[str | Path], variants: Sequence[DensityParams], scheduler: str | None = None
-) -> tuple[list[DensityGrid], dict]:
-    """One grid per DensityParams (e.g. several draughts) from the files, read once on the cluster.
+def _density_of(result: PieceResult | PartialDensity) -> PartialDensity:
+    return result.density if isinstance(result, PieceResult) else result
 
-    Bandwidths must be fixed in metres (data-driven selection would need every position in one place).
-    Returns (grids, report) with the same report keys as the single-process path.
+
+def _progress_of(result: PieceResult | PartialDensity) -> tuple:
+    """What this process needs of a finished piece: rows, input bytes and the vessels waiting."""
+    density = _density_of(result)
+    return density.rows, density.input_bytes, result.waiting if isinstance(result, PieceResult) else None
+
+
+def _merge_all(parts: list[PartialDensity], sample_size: int) -> PartialDensity:
+    return merged(parts, sample_size)
+
+
+def _run_pass(
+    client, task, pieces: Sequence[AisPiece], args: tuple, sample_size: int, progress: ReadProgress
+):
+    """Run task(piece, *args) for every piece and sum the partial densities on the cluster in a tree
+    as they finish (a piece's result is freed once it is summed). Returns (total, waiting MMSI by
+    piece index)."""
+    from dask.distributed import as_completed
+
+    finished = as_completed()
+    kinds = {}  # future key -> piece index (a piece's summary) or None (a partial density)
+    for index, piece in enumerate(pieces):
+        result = client.submit(task, piece, *args, pure=False)
+        for future, kind in ((client.submit(_progress_of, result, pure=False), index),
+                             (client.submit(_density_of, result, pure=False), None)):  # fmt: skip
+            kinds[future.key] = kind
+            finished.add(future)
+        del result
+    waiting, ready, alive, total = {}, [], len(pieces), None
+    for future in finished:
+        index = kinds.pop(future.key)
+        if index is not None:
+            rows, input_bytes, waiting[index] = future.result()
+            progress.advance(pieces[index], input_bytes, rows)
+            progress.piece_done(pieces[index])
+            continue
+        ready.append(future)
+        if alive == 1:
+            total = future
+        elif len(ready) >= REDUCE_FAN_IN or len(ready) == alive:
+            combined = client.submit(_merge_all, ready, sample_size, pure=False)
+            kinds[combined.key] = None
+            finished.add(combined)
+            alive -= len(ready) - 1
+            ready = []
+    return total.result(), waiting
+
+
+def build_density_grids_dask(
+    paths: Sequence[str | Path],
+    variants: Sequence[DensityParams],
+    scheduler: str | None = None,
+    workers: int = LOCAL_WORKERS,
+    dashboard: bool = False,
+    progress: bool = False,
+    sample_size: int = 0,
+    piece_bytes: int = PIECE_BYTES,
+) -> tuple[list[DensityGrid], dict]:
+    """One grid per DensityParams (e.g. several draughts) from the AIS files, on a dask cluster.
+
+    scheduler: the address of a running dask.distributed scheduler, or None for a LocalCluster of
+    `workers` single-threaded processes on this machine. Bandwidths must be fixed in metres (a
+    data-driven selection would need every position in one place). Returns (grids, report) as
+    stream.build_density_grids does, plus the number of `workers`.
     """
-    paths = [Path(p) for p in paths]
-    if not paths:
-        raise InputError("no AIS input files given")
-    for params in variants:
-        if isinstance(params.bandwidth_m, str):
-            raise InputError("--engine dask needs a bandwidth in metres, not a selector")
-    missing = [str(p) for p in paths if not p.exists()]
-    if missing:
-        raise InputError(f"no such AIS file(s): {missing}")
-    timings = {}
+    if any(isinstance(v.bandwidth_m, str) for v in variants):
+        raise InputError("--engine dask needs a bandwidth in metres, not a selector")
+    plan = BinningPlan.of(variants, sample_size, threads=False)
     start = time.perf_counter()
-    with _connected(scheduler) as client:
-        timings["cluster"] = time.perf_counter() - start
+    with _connected(
+        scheduler, workers, dashboard, lambda line: print(line, file=sys.stderr, flush=True)
+    ) as client:
+        cluster_workers = len(client.scheduler_info()["workers"])
+        pieces = plan_pieces(paths, _piece_bytes(paths, piece_bytes, cluster_workers))
+        timings = {"cluster": time.perf_counter() - start}
         start = time.perf_counter()
-        files = client.map(read_ais_file, [str(p) for p in paths], pure=False)
-        statics = client.gather(client.map(_static_of, files))
-        static = client.scatter(StaticReports.concatenate(statics), broadcast=True)
-        summaries = client.gather(client.map(_summary_of, files))
-        timings["read"] = time.perf_counter() - start
+        bar = ReadProgress(pieces, f"reading on {cluster_workers} dask workers", progress)
+        try:
+            total, waiting = _run_pass(client, first_pass, pieces, (plan,), sample_size, bar)
+        finally:
+            bar.close()
+        timings["read_bin"] = time.perf_counter() - start
+        again = pieces_to_read_again([waiting[k] for k in range(len(pieces))], total.timeline)
         start = time.perf_counter()
-        binned = []
-        for i, params in enumerate(variants):
-            bandwidth = resolve_bandwidth(params, np.zeros(0), np.zeros(0))
-            parts = client.map(
-                _bin_file, files, static=static, params=params, bandwidth=bandwidth, pure=False
-            )
-            binned.append((bandwidth, client.submit(_sum_bins, parts).result()))
-            print(f"garrt density: binned variant {i + 1}/{len(variants)} on dask", file=sys.stderr)
-        timings["bin"] = time.perf_counter() - start
-    start = time.perf_counter()
-    grids, kept = [], []
-    for params, (bandwidth, (counts, filter_counts)) in zip(variants, binned, strict=True):
-        n = filter_counts["draught_at_least_min"]
-        if n == 0:
-            raise InputError(
-                f"no AIS positions left after filtering (counts {filter_counts}): check --bbox, SOG, draught"
-            )
-        frame = frame_for(params)
-        spec = grid_spec_for(params, frame)
-        density = density_from_counts(counts, spec, n, bandwidth, params.cut_sigma)
-        grids.append(make_grid(density, spec, frame, bandwidth, params, n, {"kept": filter_counts}))
-        kept.append(filter_counts)
-    timings["smooth"] = time.perf_counter() - start
-    summary = ReadSummary()
-    for part, _ in summaries:
-        summary = summary.merge(part)
-    summary.vessels = int(np.unique(np.concatenate([mmsi for _, mmsi in summaries])).size)
-    return grids, {"summary": summary.as_dict(), "kept": kept, "timings_s": timings}
+        if again:
+            again_pieces = [pieces[k] for k in again]
+            bar = ReadProgress(again_pieces, "second pass (draught)", progress)
+            try:
+                timeline = client.scatter(total.timeline, broadcast=True)
+                extra, _ = _run_pass(client, second_pass, again_pieces, (plan, timeline), sample_size, bar)
+            finally:
+                bar.close()
+            total.merge(extra, sample_size)
+        timings["second_pass"] = time.perf_counter() - start
+    grids, report = assemble(plan, total, paths, timings, pieces, again)
+    report["workers"] = cluster_workers
+    return grids, report
+
+
+def _piece_bytes(paths: Sequence[str | Path], piece_bytes: int, workers: int) -> int:
+    """Pieces small enough that every worker gets several (plain files are cut by bytes)."""
+    total = sum(Path(p).stat().st_size for p in paths if Path(p).is_file())
+    return max(1 << 20, min(piece_bytes, total // max(1, PIECES_PER_WORKER * workers)))

@@ -41,7 +41,6 @@ class DensityGrid:
     min_draught_m: float
     positions: int  # AIS positions that contributed
     metadata: dict = field(default_factory=dict)  # region, sog range, inputs hash, ...
-    _flat: list | None = field(default=None, init=False, repr=False, compare=False)
     _gather: tuple | None = field(default=None, init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
@@ -90,53 +89,12 @@ class DensityGrid:
         out = map_coordinates(self.values, [rows.ravel(), cols.ravel()], order=1, mode="constant", cval=0.0)
         return out.reshape(east.shape).astype(np.float64)
 
-    def _flat_values(self) -> list:
-        if self._flat is None:
-            self._flat = self.values.ravel().tolist()
-        return self._flat
-
-    def value_at(self, east: float, north: float) -> float:
-        """F at one point, in plain Python (about a microsecond; numpy calls cost more for one point)."""
-        return self._sum_along(east, north, 0.0, 0.0, 1)
-
-    def edge_cost(self, e0: float, n0: float, e1: float, n1: float) -> float:
-        """Integral of (1 - F) ds [m] along the straight segment, trapezoid at <= half a cell spacing."""
-        length = math.hypot(e1 - e0, n1 - n0)
-        steps = max(1, math.ceil(2.0 * length / self.resolution_m))
-        if steps > 64:  # long edges: the vectorised path is faster than the Python loop
-            return float(self.edge_costs(np.array([[e0, n0]]), np.array([[e1, n1]]))[0])
-        de, dn = (e1 - e0) / steps, (n1 - n0) / steps
-        inner = self._sum_along(e0 + de, n0 + dn, de, dn, steps - 1)
-        ends = self._sum_along(e0, n0, e1 - e0, n1 - n0, 2)
-        return length - (inner + 0.5 * ends) * (length / steps)
-
-    def _sum_along(self, east: float, north: float, de: float, dn: float, count: int) -> float:
-        """Sum of bilinear F at (east + k*de, north + k*dn), k = 0..count-1, in plain Python."""
-        flat = self._flat_values()
-        rows, cols = self.values.shape
-        res = self.resolution_m
-        r, c = (north - self.north0) / res, (east - self.east0) / res
-        dr, dc = dn / res, de / res
-        r_max, c_max = rows - 1, cols - 1
-        total = 0.0
-        for _ in range(count):
-            if 0.0 <= r <= r_max and 0.0 <= c <= c_max:
-                r0 = min(int(r), rows - 2)
-                c0 = min(int(c), cols - 2)
-                fr, fc = r - r0, c - c0
-                k = r0 * cols + c0
-                top = flat[k] + (flat[k + 1] - flat[k]) * fc
-                bottom = flat[k + cols] + (flat[k + cols + 1] - flat[k + cols]) * fc
-                total += top + (bottom - top) * fr
-            r += dr
-            c += dc
-        return total
-
     def edge_costs(self, starts: np.ndarray, ends: np.ndarray) -> np.ndarray:
-        """edge_cost for many segments: (k, 2) [east, north] starts and ends -> (k,) costs [m].
+        """Integral of (1 - F) ds [m] along straight segments: (k, 2) [east, north] starts and ends
+        -> (k,) costs, trapezoid at half a cell spacing or finer (exact where F is a plane).
 
-        The same samples and bilinear formula as edge_cost, laid out as a (k, n) array with n the
-        most samples any segment needs; a segment's columns past its end repeat its end point, which
+        The samples of each segment are laid out as a (k, n) array with n the most samples any
+        segment needs; a segment's columns past its end repeat its end point, which
         the trapezoid sum then subtracts. The planner calls this once per iteration on a few short
         edges, so the cost is the number of numpy calls, not the number of samples.
         """

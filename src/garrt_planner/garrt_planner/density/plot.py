@@ -35,8 +35,12 @@ def plot_draught_densities(
     positions_east_north: tuple[np.ndarray, np.ndarray] | None = None,
     chart: ChartData | None = None,
     title: str = "",
+    positions_total: int | None = None,
 ) -> Path:
-    """AIS positions (first panel) and one panel of F per grid, labelled with its minimum draught."""
+    """AIS positions (first panel) and one panel of F per grid, labelled with its minimum draught.
+
+    positions_east_north may be a sample of positions_total positions (a year does not fit a figure).
+    """
     if not grids:
         raise ValueError("no density grids to plot")
     frame = LocalFrame(grids[0].origin_lat, grids[0].origin_lon)
@@ -59,7 +63,9 @@ def plot_draught_densities(
             _chart_layers(ax, chart, frame, region, -np.inf)
         east, north = positions_east_north
         ax.plot(east, north, ".", markersize=1.0, color="#cb181d", alpha=0.5, zorder=3)
-        ax.set_title(f"AIS positions in R and V\n{len(east):,} positions, any draught")
+        total = len(east) if positions_total is None else positions_total
+        drawn = f" ({len(east):,} drawn)" if len(east) < total else ""
+        ax.set_title(f"AIS positions in R and V\n{total:,} positions, any draught{drawn}")
         format_axes_km(ax)
         ax.set_xlim(east_min, east_max)
         ax.set_ylim(north_min, north_max)

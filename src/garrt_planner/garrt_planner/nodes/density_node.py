@@ -26,11 +26,14 @@ from garrt_enc.ros_runtime import run_node
 from garrt_enc.ros_status import NodeStatus
 from garrt_msgs.msg import DensityGrid as DensityGridMsg
 from garrt_msgs.srv import GetDensityGrid
-from garrt_planner.density.build import SOG_MAX_KN, SOG_MIN_KN, DensityParams, cached_density_grid
 from garrt_planner.density.grid import DensityGrid
+from garrt_planner.density.params import DensityParams, default_sog_range_kn, density_defaults
+from garrt_planner.density.stream import cached_density_grid
 from garrt_planner.nodes.density_message import to_message, to_occupancy_grid
 
 MAX_CLASSES = 16
+DEFAULTS = density_defaults()
+SOG_MIN_KN, SOG_MAX_KN = default_sog_range_kn()
 
 PARAMETERS = [
     ParameterSpec(
@@ -59,8 +62,10 @@ PARAMETERS = [
         "minimum draughts D, m, one grid each",
         array_type=Parameter.Type.DOUBLE_ARRAY,
     ),
-    ParameterSpec("bandwidth_m", 150.0, "Gaussian kernel bandwidth h, m", minimum=1.0, maximum=10000.0),
-    ParameterSpec("resolution_m", 25.0, "grid cell size, m", minimum=1.0, maximum=5000.0),
+    ParameterSpec(
+        "bandwidth_m", DEFAULTS["bandwidth_m"], "Gaussian kernel bandwidth h, m", minimum=1.0, maximum=10000.0
+    ),
+    ParameterSpec("resolution_m", DEFAULTS["resolution_m"], "grid cell size, m", minimum=1.0, maximum=5000.0),
     ParameterSpec("sog_min_kn", SOG_MIN_KN, "speed range V: lower bound, kn (paper: 0.5)", minimum=0.0),
     ParameterSpec("sog_max_kn", SOG_MAX_KN, "speed range V: upper bound, kn (paper: 50)", minimum=0.0),
     ParameterSpec(

@@ -20,6 +20,7 @@ from garrt_ais_sim.ais_records import KNOT_M_S
 from garrt_enc.errors import InputError
 from garrt_enc.local_frame import LocalFrame
 from garrt_enc.navigable_area import NavigableArea
+from garrt_planner.density.params import default_sog_range_kn, density_defaults
 from garrt_planner.encounter.kinematics import OwnShip, Vessel
 from garrt_planner.planning.planner import PlannerParameters, PlanningProblem
 from garrt_planner.search.rrt_star import SearchParameters
@@ -87,7 +88,11 @@ PLANNER_DEFAULTS = {
 }
 CHART_DEFAULTS = {"clearance_m": 0.5, "simplify_m": 0.0}
 DENSITY_PAD_BANDWIDTHS = 3.0  # the density grid reaches this far beyond the navigable area
-DENSITY_DEFAULTS = {"bandwidth_m": 200.0, "resolution_m": 50.0, "sog_kn": (0.5, 50.0)}
+DENSITY_DEFAULTS = {
+    "bandwidth_m": density_defaults()["bandwidth_m"],
+    "resolution_m": density_defaults()["resolution_m"],
+    "sog_kn": default_sog_range_kn(),
+}  # from DensityParams, the one source of the density defaults
 
 
 @dataclass(frozen=True)
@@ -300,8 +305,9 @@ def load_density(scenario: Scenario, area: NavigableArea) -> DensityGrid | None:
     """The density grid in the chart's frame over the navigable area, or None without a density section."""
     if scenario.density is None:
         return None
-    from garrt_planner.density.build import DensityParams, build_density_grid_from_files
     from garrt_planner.density.grid import DensityGrid
+    from garrt_planner.density.params import DensityParams
+    from garrt_planner.density.stream import build_density_grid_from_files
 
     spec, frame = scenario.density, area.frame
     if "grid" in spec:
