@@ -23,7 +23,11 @@ def test_density_cli_writes_grid_plot_and_one_json(tmp_path, capsys):
     result = json.loads(capsys.readouterr().out)
     assert result["messages"] == 26_077 and result["positions"] == 24_688 and result["vessels"] == 1_438
     assert result["kept"]["in_region"] == 17_401 and result["kept"]["draught_at_least_min"] == 95
-    assert result["bandwidth_m"] == [2000.0, 3000.0] and set(result["timings_s"]) >= {"read_bin", "smooth", "plot"}
+    assert result["bandwidth_m"] == [2000.0, 3000.0] and set(result["timings_s"]) >= {
+        "read_bin",
+        "smooth",
+        "plot",
+    }
     grid = DensityGrid.load_npz(out)
     assert list(grid.values.shape) == result["grid_shape"] and grid.min_draught_m == 6.0
     assert grid.positions == 95 and grid.values.max() == pytest.approx(1.0)

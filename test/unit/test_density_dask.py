@@ -12,10 +12,10 @@ from data_paths import shared_data
 from garrt_ais_sim.ais_parquet import write_parquet
 from garrt_ais_sim.ais_readers import read_ais
 from garrt_planner.cli import main
-from garrt_planner.density.params import DensityParams
-from garrt_planner.density.stream import build_density_grid_from_files
 from garrt_planner.density.dask_engine import build_density_grids_dask
 from garrt_planner.density.grid import DensityGrid
+from garrt_planner.density.params import DensityParams
+from garrt_planner.density.stream import build_density_grid_from_files
 
 DANISH_WATERS = (9.0, 54.0, 13.0, 58.0)
 

@@ -143,9 +143,7 @@ def iter_csv_blocks(
     wanted = [f for f in layout.fmt.columns if f in fields or f in ("mmsi", "lat", "lon")]
     if layout.fmt is DMA_FORMAT:
         wanted.append("mobile")
-    done = 0
     for chunk in text_chunks(piece, chunk_bytes, skip_first_line=True):
-        done += chunk.input_bytes
         summary = ReadSummary()
         blank = len(chunk.data) < 4096 and not chunk.data.strip()
         table = None if blank else _parse_chunk(chunk.data, layout, wanted, summary, threads)
@@ -154,7 +152,7 @@ def iter_csv_blocks(
             summary.skipped_bytes += len(chunk.data)
         if chunk.corrupt:
             summary.corrupt_blocks += 1
-            summary.skipped_bytes += max(0, piece.size - done)
+            summary.skipped_bytes += chunk.lost_bytes
         block = _block_of(table, layout, wanted, summary) if table is not None else _empty_block(summary)
         block.input_bytes = chunk.input_bytes
         yield block
@@ -171,6 +169,7 @@ def _parse_chunk(
     when pyarrow cannot parse the chunk at all."""
     columns = [layout.column_of[f] for f in wanted]
     read = pacsv.ReadOptions(column_names=list(layout.names), use_threads=threads)
+    data = _valid_utf8(data)
     for tolerant in (False, True):
         bad_rows = [0]
 
@@ -185,19 +184,29 @@ def _parse_chunk(
             timestamp_parsers=[layout.fmt.time_format, pacsv.ISO8601],
             strings_can_be_null=True,
         )
-        text = data.decode("utf-8", "replace").encode() if tolerant else data
         try:
             table = pacsv.read_csv(
-                pa.py_buffer(text),
+                pa.py_buffer(data),
                 read_options=read,
                 parse_options=pacsv.ParseOptions(invalid_row_handler=skip_bad_row),
                 convert_options=convert,
             )
         except pa.ArrowInvalid:
-            continue  # a value of the wrong type (or bad UTF-8): read as text and convert tolerantly
+            continue  # a value of the wrong type: read the columns as text and convert tolerantly
         summary.garbled += bad_rows[0]
         return table
     return None
+
+
+def _valid_utf8(data: bytes) -> bytes:
+    """The chunk with undecodable bytes replaced (damaged data must not stop the parser)."""
+    if data.isascii():
+        return data
+    try:
+        data.decode("utf-8")
+        return data
+    except UnicodeDecodeError:
+        return data.decode("utf-8", "replace").encode("utf-8")
 
 
 def _column_type(fmt: _CsvFormat, field: str, tolerant: bool) -> pa.DataType:

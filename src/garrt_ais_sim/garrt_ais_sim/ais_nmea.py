@@ -264,13 +264,11 @@ def iter_nmea_blocks(piece: AisPiece, chunk_bytes: int = CHUNK_BYTES) -> Iterato
         warmup = dataclasses.replace(piece, start=max(0, piece.start - WARMUP_BYTES), end=piece.start)
         for chunk in text_chunks(warmup, WARMUP_BYTES):
             decoder.feed(_from_first_message(chunk.data.splitlines()), owned=False)
-    done = 0
     for chunk in text_chunks(piece, chunk_bytes):
-        done += chunk.input_bytes
         decoder.feed(chunk.data.splitlines())
         if chunk.corrupt:
             decoder.summary.corrupt_blocks += 1
-            decoder.summary.skipped_bytes += max(0, piece.size - done)
+            decoder.summary.skipped_bytes += chunk.lost_bytes
         block = decoder.take_block()
         block.input_bytes = chunk.input_bytes
         yield block

@@ -104,6 +104,7 @@ class TextChunk:
     data: bytes
     input_bytes: int  # of this chunk
     corrupt: bool = False  # the stream broke off after this chunk (truncated or damaged)
+    lost_bytes: int = 0  # of a broken stream: the bytes after its last whole line, dropped
 
 
 def text_chunks(piece: AisPiece, chunk_bytes: int, skip_first_line: bool = False) -> Iterator[TextChunk]:
@@ -130,7 +131,8 @@ def text_chunks(piece: AisPiece, chunk_bytes: int, skip_first_line: bool = False
         while True:
             data, broken = _read_some(stream, chunk_bytes, end, position)
             if broken:  # the partial last line is lost with the rest of the stream
-                yield TextChunk(data[: data.rfind(b"\n") + 1], progress(position + len(data)), corrupt=True)
+                cut = data.rfind(b"\n") + 1
+                yield TextChunk(data[:cut], progress(position + len(data)), True, len(data) - cut)
                 return
             if data and not data.endswith(b"\n"):
                 data += stream.readline()  # whole lines; past `end`, the line holding byte end - 1
