@@ -75,3 +75,28 @@ def test_density_over_the_chart_from_generated_traffic(tmp_path, capsys):
     assert 0 < result["kept"]["draught_at_least_min"] < result["kept"]["in_speed_range"]
     grid = DensityGrid.load_npz(out)
     assert (grid.origin_lat, grid.origin_lon) == tuple(origin) and plot.stat().st_size > 50_000
+
+
+def test_progress_on_stderr_and_quiet(tmp_path, capsys):
+    source = shared_data("ais/dma_538004030_drift_1.nmea")
+    argv = [
+        "density",
+        str(source),
+        "--bbox",
+        "11",
+        "56",
+        "13",
+        "58",
+        "--bandwidth",
+        "300",
+        "--resolution",
+        "100",
+    ]
+    assert main([*argv, "--out", str(tmp_path / "a.npz")]) == 0
+    captured = capsys.readouterr()
+    assert "reading" in captured.err and "rows/s" in captured.err and "5,029 rows" in captured.err
+    assert main([*argv, "--out", str(tmp_path / "b.npz"), "--quiet"]) == 0
+    captured = capsys.readouterr()
+    assert captured.err == "" and json.loads(captured.out)["rows_per_s"] > 0
+    assert main([*argv, "--out", str(tmp_path / "c.npz"), "--dashboard"]) == 2
+    assert "need --engine dask" in capsys.readouterr().err

@@ -51,7 +51,11 @@ def test_dask_grid_equals_the_single_process_grid(cluster_address, split_inputs)
     variants = [
         DensityParams(DANISH_WATERS, bandwidth_m=2000.0, resolution_m=500.0, min_draught_m=d) for d in (0, 5)
     ]
-    grids, report = build_density_grids_dask(split_inputs, variants, scheduler=cluster_address)
+    # pieces of 64 kB: the NMEA files are cut into byte ranges, several read again for the draught
+    grids, report = build_density_grids_dask(
+        split_inputs, variants, scheduler=cluster_address, piece_bytes=65_536
+    )
+    assert report["workers"] == 2 and report["pieces"] > 20 and report["pieces_read_again"] > 5
     for params, grid, kept in zip(variants, grids, report["kept"], strict=True):
         single, single_report = build_density_grid_from_files(split_inputs, params)
         assert kept == single_report["kept"] and grid.positions == single.positions
@@ -73,3 +77,14 @@ def test_dask_engine_from_the_command_line(cluster_address, split_inputs, tmp_pa
     )
     assert main([*argv[:-4], "--engine", "dask", "--bandwidth", "scott"]) == 2
     assert "selector" in capsys.readouterr().err
+
+
+def test_local_cluster_prints_its_dashboard_and_progress(split_inputs, tmp_path, capsys):
+    pytest.importorskip("bokeh")  # the dashboard needs it
+    out = tmp_path / "grid.npz"
+    argv = ["density", *map(str, split_inputs[3:]), "--bbox", *map(str, DANISH_WATERS), "--bandwidth", "2000",
+            "--resolution", "500", "--out", str(out), "--engine", "dask", "--workers", "1", "--dashboard"]  # fmt: skip
+    assert main(argv) == 0
+    captured = capsys.readouterr()
+    assert "dask dashboard: http://127.0.0.1:" in captured.err and "reading on 1 dask workers" in captured.err
+    assert json.loads(captured.out)["kept"]["draught_at_least_min"] > 0

@@ -27,7 +27,7 @@ from garrt_planner.density.params import (
     SOG_MIN_KN,
     DensityParams,
 )
-from garrt_planner.density.projection import RegionProjection
+from garrt_planner.density.projection import region_projection
 
 MAX_GRID_CELLS = 4096 * 4096
 DIRECT_KERNEL_TAPS = 64  # up to this many taps per axis a direct separable convolution beats the FFT
@@ -361,7 +361,8 @@ def kept_positions(
     kept = filter_records(
         records, params.bbox_deg, (params.sog_min_m_s, params.sog_max_m_s), params.min_draught_m
     )
-    east, north = RegionProjection(frame, params.bbox_deg).to_local(kept.records.lon, kept.records.lat)
+    projection = region_projection(frame.origin_lat, frame.origin_lon, tuple(params.bbox_deg))
+    east, north = projection.to_local(kept.records.lon, kept.records.lat)
     return east, north, kept.counts
 
 

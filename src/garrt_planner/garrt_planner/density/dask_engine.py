@@ -175,6 +175,7 @@ def build_density_grids_dask(
 
 
 def _piece_bytes(paths: Sequence[str | Path], piece_bytes: int, workers: int) -> int:
-    """Pieces small enough that every worker gets several (plain files are cut by bytes)."""
+    """Pieces small enough that every worker gets several (plain files are cut by bytes), but not
+    below a megabyte unless asked for."""
     total = sum(Path(p).stat().st_size for p in paths if Path(p).is_file())
-    return max(1 << 20, min(piece_bytes, total // max(1, PIECES_PER_WORKER * workers)))
+    return min(piece_bytes, max(1 << 20, total // max(1, PIECES_PER_WORKER * workers)))

@@ -11,6 +11,7 @@ in-memory and the streaming density project through it, so they bin the same coo
 from __future__ import annotations
 
 import math
+from functools import lru_cache
 
 import numpy as np
 
@@ -88,3 +89,12 @@ class RegionProjection:
             a, b = table[corner + cols], table[corner + cols + 1]
             result.append(top + (a + (b - a) * c - top) * r)
         return result[0], result[1]
+
+
+@lru_cache(maxsize=8)
+def region_projection(
+    origin_lat: float, origin_lon: float, bbox_deg: tuple[float, float, float, float]
+) -> RegionProjection:
+    """The RegionProjection of a frame and region, built once per process (a second for a region of
+    several degrees) and shared by every block, piece and grid that needs it."""
+    return RegionProjection(LocalFrame(origin_lat, origin_lon), tuple(bbox_deg))

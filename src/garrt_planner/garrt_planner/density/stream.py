@@ -23,6 +23,7 @@ import time
 import zlib
 from collections.abc import Callable, Iterable, Iterator, Sequence
 from dataclasses import dataclass, field
+from functools import cached_property
 from pathlib import Path
 from queue import Full, Queue
 from typing import TypeVar
@@ -50,7 +51,7 @@ from garrt_planner.density.build import (
 from garrt_planner.density.grid import DensityGrid, inputs_key
 from garrt_planner.density.params import DensityParams
 from garrt_planner.density.progress import ReadProgress
-from garrt_planner.density.projection import RegionProjection
+from garrt_planner.density.projection import RegionProjection, region_projection
 
 DENSITY_FIELDS = ("mmsi", "t", "sog", "lat", "lon", "draught")  # what the density reads of each position
 PLOT_SAMPLE = 200_000  # positions kept (a uniform random sample) for the figure's first panel
@@ -65,9 +66,9 @@ class BinningPlan:
 
     variants: tuple[DensityParams, ...]  # differing only in min_draught_m
     bandwidth: tuple[float, float]
+    origin: tuple[float, float]  # (lat, lon) of the grid's frame
     sample_size: int = 0
     threads: bool = True  # all cores: pyarrow's CSV threads and a reading thread (one process), or one core (a dask worker)
-    _projection: RegionProjection | None = field(default=None, init=False, repr=False)
 
     @classmethod
     def of(cls, variants: Sequence[DensityParams], sample_size: int = 0, threads: bool = True) -> BinningPlan:
@@ -76,12 +77,10 @@ class BinningPlan:
         if not all(variants[0].same_but_draught(v) for v in variants):
             raise InputError("the densities built in one pass may differ only in their minimum draught")
         bandwidth = resolve_bandwidth(variants[0], np.zeros(0), np.zeros(0))
-        plan = cls(tuple(variants), bandwidth, sample_size, threads)
+        frame = frame_for(variants[0])
+        plan = cls(tuple(variants), bandwidth, (frame.origin_lat, frame.origin_lon), sample_size, threads)
         _ = plan.padded  # a grid too large is an error before anything is read
         return plan
-
-    def __getstate__(self) -> dict:
-        return {**self.__dict__, "_projection": None}  # rebuilt where the plan is used
 
     @property
     def base(self) -> DensityParams:
@@ -89,19 +88,17 @@ class BinningPlan:
 
     @property
     def projection(self) -> RegionProjection:
-        if self._projection is None:
-            self._projection = RegionProjection(frame_for(self.base), self.base.bbox_deg)
-        return self._projection
+        return region_projection(*self.origin, tuple(self.base.bbox_deg))
 
     @property
     def frame(self) -> LocalFrame:
         return self.projection.frame
 
-    @property
+    @cached_property
     def spec(self) -> GridSpec:
         return grid_spec_for(self.base, self.frame)
 
-    @property
+    @cached_property
     def padded(self) -> GridSpec:
         return padded_spec(self.spec, self.bandwidth, self.base.cut_sigma)
 
