@@ -33,9 +33,10 @@ from pyais.stream import FileReaderStream  # noqa: E402
 from scipy import linalg  # noqa: E402
 from scipy.stats import gaussian_kde  # noqa: E402
 
-from garrt_ais_sim.ais_nmea import read_nmea  # noqa: E402
-from garrt_planner.density.build import DensityParams, GridSpec, build_density_grid_from_files, kde_grid  # noqa: E402
+from garrt_ais_sim.ais_readers import read_ais  # noqa: E402
+from garrt_planner.density.build import DensityParams, GridSpec, kde_grid  # noqa: E402
 from garrt_planner.density.dask_engine import build_density_grids_dask  # noqa: E402
+from garrt_planner.density.stream import build_density_grid_from_files  # noqa: E402
 
 DATA = Path(os.environ.get("GARRT_SHARED_DATA", REPO.parent / "shared" / "data"))
 DMA_SAMPLE = DATA / "ais/dma_ais-sample_20131112_1200-1205.nmea.gz"
@@ -226,7 +227,7 @@ def nmea_rate() -> dict:
             return count
 
         def garrt_reader():
-            return read_nmea(plain).summary.messages
+            return read_ais([plain])[1].messages
 
         pyais_count, pyais_s, _ = best_of(REPEATS, pyais_loop)
         garrt_count, garrt_s, _ = best_of(REPEATS, garrt_reader)

@@ -129,7 +129,7 @@ def text_chunks(piece: AisPiece, chunk_bytes: int, skip_first_line: bool = False
             return step
 
         while True:
-            data, broken = _read_some(stream, chunk_bytes, end, position)
+            data, broken = _read_some(stream, chunk_bytes, end, position, step=piece.compression != "")
             if broken:  # the partial last line is lost with the rest of the stream
                 cut = data.rfind(b"\n") + 1
                 yield TextChunk(data[:cut], progress(position + len(data)), True, len(data) - cut)
@@ -162,10 +162,13 @@ def _skip_header(stream: BinaryIO) -> int:
     return skipped
 
 
-def _read_some(stream: BinaryIO, size: int, end: int | None, position: int) -> tuple[bytes, bool]:
-    """Up to `size` bytes (not past `end`), in steps so a broken stream keeps what came before it."""
+def _read_some(stream: BinaryIO, size: int, end: int | None, position: int, step: bool) -> tuple[bytes, bool]:
+    """Up to `size` bytes (not past `end`); a compressed stream in steps, so that one that breaks
+    off keeps what came before."""
     if end is not None:
         size = max(0, min(size, end - position))
+    if not step:
+        return stream.read(size), False
     parts, got = [], 0
     try:
         while got < size:
