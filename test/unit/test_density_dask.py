@@ -12,6 +12,7 @@ from data_paths import shared_data
 from garrt_ais_sim.ais_parquet import write_parquet
 from garrt_ais_sim.ais_readers import read_ais
 from garrt_planner.cli import main
+from garrt_planner.density import dask_engine
 from garrt_planner.density.dask_engine import build_density_grids_dask
 from garrt_planner.density.grid import DensityGrid
 from garrt_planner.density.params import DensityParams
@@ -88,3 +89,13 @@ def test_local_cluster_prints_its_dashboard_and_progress(split_inputs, tmp_path,
     captured = capsys.readouterr()
     assert "dask dashboard: http://127.0.0.1:" in captured.err and "reading on 1 dask workers" in captured.err
     assert json.loads(captured.out)["kept"]["draught_at_least_min"] > 0
+
+
+def test_an_unreachable_scheduler_is_a_clear_error(split_inputs, tmp_path, capsys, monkeypatch):
+    monkeypatch.setattr(dask_engine, "SCHEDULER_TIMEOUT", "1s")
+    argv = ["density", str(split_inputs[3]), "--bbox", *map(str, DANISH_WATERS), "--bandwidth", "2000",
+            "--resolution", "500", "--out", str(tmp_path / "g.npz"), "--engine", "dask",
+            "--scheduler", "tcp://127.0.0.1:9"]  # fmt: skip
+    assert main(argv) == 2
+    assert "cannot reach the dask scheduler tcp://127.0.0.1:9" in capsys.readouterr().err
+    assert not (tmp_path / "g.npz").exists()

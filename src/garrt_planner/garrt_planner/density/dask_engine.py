@@ -40,6 +40,7 @@ from garrt_planner.density.stream import (
 LOCAL_WORKERS = 2  # one per core of the target machine
 REDUCE_FAN_IN = 4  # partial densities summed per reduction task
 PIECES_PER_WORKER = 4  # pieces are made small enough that each worker gets this many (balance)
+SCHEDULER_TIMEOUT = "10s"
 
 
 @contextmanager
@@ -49,7 +50,7 @@ def _connected(scheduler: str | None, workers: int, dashboard: bool, report: Cal
 
     if scheduler:
         try:
-            client = Client(scheduler, timeout="10s")
+            client = Client(scheduler, timeout=SCHEDULER_TIMEOUT)
         except OSError as error:
             raise InputError(f"cannot reach the dask scheduler {scheduler}: {error}") from error
         with client:

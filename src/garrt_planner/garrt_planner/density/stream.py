@@ -118,7 +118,7 @@ class PartialDensity:
     kept: np.ndarray  # (classes, 5) int64, KEPT_NAMES; "unknown" holds positions still waiting for a draught
     summary: ReadSummary = field(default_factory=ReadSummary)
     vessels: np.ndarray = field(default_factory=lambda: np.zeros(0, np.uint32))
-    timeline: VesselTimeline = field(default_factory=lambda: VesselTimeline.concatenate([]))
+    timelines: list[VesselTimeline] = field(default_factory=list)  # merged lazily: see `timeline`
     sample: tuple[np.ndarray, np.ndarray, np.ndarray] = field(default_factory=lambda: (np.zeros(0),) * 3)
     rows: int = 0  # positions read
     input_bytes: int = 0
@@ -131,12 +131,21 @@ class PartialDensity:
             np.zeros((len(plan.variants), 5), np.int64),
         )
 
+    @property
+    def timeline(self) -> VesselTimeline:
+        """The draught timeline of all the merged pieces."""
+        if len(self.timelines) != 1:
+            self.timelines = [VesselTimeline.concatenate(self.timelines)]
+        return self.timelines[0]
+
     def merge(self, other: PartialDensity, sample_size: int) -> PartialDensity:
         self.counts += other.counts
         self.kept += other.kept
         self.summary = self.summary.merge(other.summary)
         self.vessels = np.union1d(self.vessels, other.vessels)
-        self.timeline = VesselTimeline.concatenate([self.timeline, other.timeline])
+        self.timelines += other.timelines
+        if len(self.timelines) > 1 and sum(map(len, self.timelines[1:])) > len(self.timelines[0]):  # amortised
+            self.timelines = [VesselTimeline.concatenate(self.timelines)]
         self.sample = _smallest_keys(self.sample, other.sample, sample_size)
         self.rows += other.rows
         self.input_bytes += other.input_bytes
@@ -229,7 +238,7 @@ def first_pass(piece: AisPiece, plan: BinningPlan, advance: Advance | None = Non
         part.input_bytes += block.input_bytes
         if advance is not None:
             advance(piece, block.input_bytes, len(block.positions))
-    part.timeline = VesselTimeline.concatenate(timelines)
+    part.timelines = [VesselTimeline.concatenate(timelines)]
     return PieceResult(part, np.unique(np.concatenate(waiting)) if waiting else np.zeros(0, np.uint32))
 
 
