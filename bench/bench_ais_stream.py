@@ -51,13 +51,18 @@ def _peak_rss_mb() -> float:
     return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
 
 
+def _cpu_s() -> float:
+    usage = resource.getrusage(resource.RUSAGE_SELF)
+    return usage.ru_utime + usage.ru_stime
+
+
 def run_pyarrow(paths: list[str]) -> dict:
     import pyarrow as pa
     import pyarrow.csv as pacsv
 
     types = {"MMSI": pa.int64(), "BaseDateTime": pa.timestamp("ms"), "LAT": pa.float64(), "LON": pa.float64(),
              "SOG": pa.float64(), "Draft": pa.float64()}  # fmt: skip
-    start, rows = time.perf_counter(), 0
+    start, cpu, rows = time.perf_counter(), _cpu_s(), 0
     for path in paths:
         table = pacsv.read_csv(
             path, convert_options=pacsv.ConvertOptions(include_columns=NEEDED_COLUMNS, column_types=types)
@@ -65,7 +70,7 @@ def run_pyarrow(paths: list[str]) -> dict:
         rows += table.num_rows
         del table
     seconds = time.perf_counter() - start
-    return {"rows": rows, "seconds": seconds, "peak_rss_mb": _peak_rss_mb()}
+    return {"rows": rows, "seconds": seconds, "peak_rss_mb": _peak_rss_mb(), "cpu_s": _cpu_s() - cpu}
 
 
 def _params():
@@ -79,11 +84,11 @@ def run_numpy(paths: list[str]) -> dict:
 
     from garrt_planner.density.stream import build_density_grids
 
-    start = time.perf_counter()
+    start, cpu = time.perf_counter(), _cpu_s()
     grids, report = build_density_grids(paths, [_params()])
     seconds = time.perf_counter() - start
     np.save(os.environ["BENCH_GRID_OUT"], grids[0].values)
-    return {"rows": report["rows"], "seconds": seconds, "peak_rss_mb": _peak_rss_mb(), "kept": report["kept"][0],
+    return {"rows": report["rows"], "seconds": seconds, "peak_rss_mb": _peak_rss_mb(), "cpu_s": _cpu_s() - cpu, "kept": report["kept"][0],
             "pieces": report["pieces"], "pieces_read_again": report["pieces_read_again"]}  # fmt: skip
 
 
@@ -95,13 +100,15 @@ def run_dask(paths: list[str], workers: int) -> dict:
 
     with LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, host="127.0.0.1",
                       dashboard_address=None) as cluster, Client(cluster) as client:  # fmt: skip
-        start = time.perf_counter()
+        start, cpu, workers_cpu = time.perf_counter(), _cpu_s(), client.run(_cpu_s)
         grids, report = build_density_grids_dask(paths, [_params()], scheduler=cluster.scheduler_address)
         seconds = time.perf_counter() - start
-        worker_rss = client.run(lambda: resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0)
+        worker_rss = client.run(_peak_rss_mb)
+        worker_cpu = client.run(_cpu_s)
     np.save(os.environ["BENCH_GRID_OUT"], grids[0].values)
     return {"rows": report["rows"], "seconds": seconds, "client_peak_rss_mb": _peak_rss_mb(),
-            "worker_peak_rss_mb": sorted(worker_rss.values()), "pieces": report["pieces"], "kept": report["kept"][0]}  # fmt: skip
+            "worker_peak_rss_mb": sorted(worker_rss.values()), "cpu_s": sum(worker_cpu.values()) - sum(workers_cpu.values()) + _cpu_s() - cpu,
+            "pieces": report["pieces"], "kept": report["kept"][0]}  # fmt: skip
 
 
 def _in_process(kind: str, paths: list[str], grid_out: Path) -> dict:
@@ -121,8 +128,13 @@ def measure(paths: list[str], tmp: Path) -> dict:
     result = {"files": len(paths), "input_bytes": size, "load_average_1min_at_start": os.getloadavg()[0]}
     for kind in ("pyarrow", "numpy", "dask1", "dask2"):
         print(f"      {kind} on {len(paths)} files ({size / 1e9:.2f} GB)", file=sys.stderr, flush=True)
+        load = os.getloadavg()[0]
         result[kind] = _in_process(kind, paths, tmp / f"{kind}.npy")
         result[kind]["rows_per_s"] = result[kind]["rows"] / result[kind]["seconds"]
+        # cores it kept busy on average (CPU time over wall time; workers and client for dask), and
+        # the machine's load before it: with others' work on the 2 cores, 2 workers cannot get 2
+        result[kind]["cores_used"] = result[kind]["cpu_s"] / result[kind]["seconds"]
+        result[kind]["load_average_1min_before"] = load
     reference = result["pyarrow"]["rows_per_s"]
     for kind in ("numpy", "dask1", "dask2"):
         result[kind]["ratio_to_pyarrow"] = result[kind]["rows_per_s"] / reference
@@ -178,7 +190,8 @@ def main(quick: bool = False) -> int:
             row = archive[kind]
             rss = row.get("peak_rss_mb") or max(row["worker_peak_rss_mb"])
             ratio = f", {row['ratio_to_pyarrow']:.2f} of pyarrow" if "ratio_to_pyarrow" in row else ""
-            print(f"  {kind:<8}{row['rows_per_s'] / 1e6:6.2f} M rows/s{ratio}, peak RSS {rss:,.0f} MB")
+            print(f"  {kind:<8}{row['rows_per_s'] / 1e6:6.2f} M rows/s{ratio}, peak RSS {rss:,.0f} MB, "
+                  f"{row['cores_used']:.2f} cores busy (load before {row['load_average_1min_before']:.1f})")  # fmt: skip
         print(f"  dask speed-up 2 workers over 1: {archive['dask_speedup_2_over_1']:.2f}")
     print(json.dumps(results["targets"]))
     if quick:

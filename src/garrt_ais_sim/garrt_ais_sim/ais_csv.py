@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import csv
 import math
-from collections.abc import Iterator, Sequence
+from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -221,16 +221,15 @@ def _column_type(fmt: _CsvFormat, field: str, tolerant: bool) -> pa.DataType:
 
 def _floats(column: pa.ChunkedArray) -> np.ndarray:
     """A column as float64, NaN where empty or not a number."""
-    if pa.types.is_string(column.type):
+    if pa.types.is_string(column.type) or pa.types.is_large_string(column.type):
         numeric = pc.match_substring_regex(column, _NUMBER)
         column = pc.cast(pc.if_else(numeric, pc.utf8_trim_whitespace(column), None), pa.float64())
-    values = column.to_numpy(zero_copy_only=False).astype(np.float64)
-    return values
+    return pc.fill_null(pc.cast(column, pa.float64()), math.nan).to_numpy(zero_copy_only=False)
 
 
 def _mmsi(column: pa.ChunkedArray) -> np.ndarray:
     """MMSI as int64, 0 where empty or not a whole number."""
-    if pa.types.is_string(column.type):
+    if pa.types.is_string(column.type) or pa.types.is_large_string(column.type):
         digits = pc.match_substring_regex(column, _DIGITS)
         column = pc.cast(pc.if_else(digits, pc.utf8_trim_whitespace(column), None), pa.int64())
     return pc.fill_null(column, 0).to_numpy(zero_copy_only=False).astype(np.int64)
@@ -249,16 +248,52 @@ def _codes(column: pa.ChunkedArray, names: dict[str, int], unknown: int) -> np.n
     return codes[index]
 
 
-def _epoch_seconds(column: pa.ChunkedArray, fmt: _CsvFormat) -> np.ndarray:
+def _epoch_seconds(column: pa.ChunkedArray, time_format: str) -> np.ndarray:
     """POSIX seconds of the time column (both formats write UTC without a zone), NaN when unparsable."""
     if not pa.types.is_timestamp(column.type):
-        parsed = pc.strptime(column, format=fmt.time_format, unit="ms", error_is_null=True)
-        if fmt is MARINECADASTRE_FORMAT:  # also "2022-01-03 00:00:10"
-            spaced = pc.strptime(column, format="%Y-%m-%d %H:%M:%S", unit="ms", error_is_null=True)
-            parsed = pc.coalesce(parsed, spaced)
+        text = pc.cast(column, pa.string())
+        parsed = pc.strptime(text, format=time_format, unit="ms", error_is_null=True)
+        for other in ("%Y-%m-%dT%H:%M:%S", "%Y-%m-%d %H:%M:%S"):  # ISO 8601 as other tools write it
+            parsed = pc.coalesce(parsed, pc.strptime(text, format=other, unit="ms", error_is_null=True))
         column = parsed
     millis = pc.cast(pc.cast(column, pa.timestamp("ms")), pa.int64())
     return pc.fill_null(pc.cast(millis, pa.float64()), math.nan).to_numpy(zero_copy_only=False) / 1000.0
+
+
+def layout_values(
+    column: Callable[[str], pa.ChunkedArray],
+    fields: Sequence[str],
+    time_format: str,
+    text_codes: dict[str, dict[str, int]],
+) -> dict[str, np.ndarray]:
+    """AisRecords columns (SI units, NaN / 0 / 15 unknown) from columns in the CSV layouts' units:
+    knots, degrees, ITU-R M.1371 "not available" codes (SOG 102.3, COG 360, heading 511, draught
+    and length 0), times as written (`time_format`, ISO 8601) or timestamps. Also for Parquet files
+    in those layouts."""
+    values = {}
+    deg = math.pi / 180.0
+    for field in fields:
+        if field == "t":
+            values["t"] = _epoch_seconds(column("t"), time_format)
+        elif field == "mmsi":
+            values["mmsi"] = _mmsi(column("mmsi"))
+        elif field in ("ship_type", "nav_status"):
+            unknown = NAV_STATUS_UNDEFINED if field == "nav_status" else 0
+            codes = _codes(column(field), text_codes.get(field, {}), unknown)
+            limit = 15 if field == "nav_status" else 2**16 - 1
+            values[field] = np.where((codes >= 0) & (codes <= limit), codes, unknown)
+        else:
+            number = _floats(column(field))
+            if field == "sog":
+                number = np.where((number >= 0) & (number < _SOG_NA_KN), number * KNOT_M_S, np.nan)
+            elif field == "cog":
+                number = np.where((number >= 0) & (number < _COG_NA_DEG), number * deg, np.nan)
+            elif field == "heading":
+                number = np.where((number >= 0) & (number < 360.0), number * deg, np.nan)
+            elif field in ("draught", "length"):  # 0 = not available (ITU-R M.1371 and both CSV exports)
+                number = np.where(number > 0, number, np.nan)
+            values[field] = number
+    return values
 
 
 def _block_of(table: pa.Table, layout: CsvLayout, wanted: list[str], summary: ReadSummary) -> AisFileData:
@@ -281,28 +316,8 @@ def _block_of(table: pa.Table, layout: CsvLayout, wanted: list[str], summary: Re
     keep &= has_position
 
     values = {"mmsi": mmsi, "lat": lat, "lon": lon}
-    deg = math.pi / 180.0
-    for field in wanted:
-        if field in values or field == "mobile":
-            continue
-        if field == "t":
-            values["t"] = _epoch_seconds(column("t"), fmt)
-        elif field in ("ship_type", "nav_status"):
-            unknown = NAV_STATUS_UNDEFINED if field == "nav_status" else 0
-            codes = _codes(column(field), fmt.text_codes.get(field, {}), unknown)
-            limit = 15 if field == "nav_status" else 2**16 - 1
-            values[field] = np.where((codes >= 0) & (codes <= limit), codes, unknown)
-        else:
-            number = _floats(column(field))
-            if field == "sog":
-                number = np.where((number >= 0) & (number < _SOG_NA_KN), number * KNOT_M_S, np.nan)
-            elif field == "cog":
-                number = np.where((number >= 0) & (number < _COG_NA_DEG), number * deg, np.nan)
-            elif field == "heading":
-                number = np.where((number >= 0) & (number < 360.0), number * deg, np.nan)
-            else:  # draught, length: 0 = not available (ITU-R M.1371 and both CSV exports)
-                number = np.where(number > 0, number, np.nan)
-            values[field] = number
+    others = [f for f in wanted if f not in values and f != "mobile"]
+    values.update(layout_values(column, others, fmt.time_format, fmt.text_codes))
     n = int(np.count_nonzero(keep))
     positions = AisRecords.from_columns(n, **{name: value[keep] for name, value in values.items()})
     summary.positions += n

@@ -10,20 +10,17 @@ missing latitude and longitude columns. Files are read a row group at a time.
 from __future__ import annotations
 
 import json
-import math
 import re
 from collections.abc import Iterator, Sequence
 from pathlib import Path
 
 import numpy as np
 import pyarrow as pa
-import pyarrow.compute as pc
 import pyarrow.parquet as pq
 import shapely
 
+from garrt_ais_sim.ais_csv import MARINECADASTRE_FORMAT, layout_values
 from garrt_ais_sim.ais_records import (
-    KNOT_M_S,
-    NAV_STATUS_UNDEFINED,
     AisFileData,
     AisRecords,
     ReadSummary,
@@ -119,11 +116,12 @@ def iter_parquet_blocks(piece: AisPiece, fields: Sequence[str] = ALL_FIELDS) -> 
             summary = ReadSummary(corrupt_blocks=1, skipped_bytes=group_bytes[group])
             yield AisFileData(AisRecords.empty(), StaticReports.empty(), summary, group_bytes[group])
             continue
-        values = (
-            {f: table.column(columns[f]).to_numpy() for f in wanted}
-            if own
-            else _converted(table, columns, wanted)
-        )
+        if own:
+            values = {f: table.column(columns[f]).to_numpy() for f in wanted}
+        else:  # the CSV layouts' units
+            values = layout_values(
+                lambda f, table=table: table.column(columns[f]), wanted, MARINECADASTRE_FORMAT.time_format, {}
+            )
         if geometry and "lat" not in columns:
             points = shapely.from_wkb(table.column(geometry).to_numpy(zero_copy_only=False))
             values["lon"], values["lat"] = shapely.get_x(points), shapely.get_y(points)
@@ -147,46 +145,3 @@ def _block(values: dict[str, np.ndarray], input_bytes: int) -> AisFileData:
     data = file_data_from_records(records, summary)
     data.input_bytes = input_bytes
     return data
-
-
-def _floats(column: pa.ChunkedArray) -> np.ndarray:
-    if pa.types.is_string(column.type) or pa.types.is_large_string(column.type):
-        column = _text_to_float(column)
-    return pc.fill_null(pc.cast(column, pa.float64()), math.nan).to_numpy(zero_copy_only=False)
-
-
-def _text_to_float(column: pa.ChunkedArray) -> pa.ChunkedArray:
-    numeric = pc.match_substring_regex(column, r"^\s*[-+]?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?\s*$")
-    return pc.cast(pc.if_else(numeric, pc.utf8_trim_whitespace(column), None), pa.float64())
-
-
-def _seconds(column: pa.ChunkedArray) -> np.ndarray:
-    if not pa.types.is_timestamp(column.type):
-        column = pc.strptime(
-            pc.cast(column, pa.string()), format="%Y-%m-%dT%H:%M:%S", unit="ms", error_is_null=True
-        )
-    millis = pc.cast(pc.cast(column, pa.timestamp("ms")), pa.int64())
-    return pc.fill_null(pc.cast(millis, pa.float64()), math.nan).to_numpy(zero_copy_only=False) / 1000.0
-
-
-def _converted(table: pa.Table, columns: dict[str, str], wanted: list[str]) -> dict[str, np.ndarray]:
-    """CSV-layout columns (knots, degrees, 0 = not available) -> AisRecords units."""
-    deg = math.pi / 180.0
-    values = {}
-    for field in wanted:
-        column = table.column(columns[field])
-        if field == "t":
-            values[field] = _seconds(column)
-            continue
-        number = _floats(column)
-        if field == "sog":
-            number = np.where((number >= 0) & (number < 102.3), number * KNOT_M_S, np.nan)
-        elif field in ("cog", "heading"):
-            number = np.where((number >= 0) & (number < 360.0), number * deg, np.nan)
-        elif field in ("draught", "length"):
-            number = np.where(number > 0, number, np.nan)
-        elif field in ("ship_type", "nav_status"):
-            unknown, limit = (NAV_STATUS_UNDEFINED, 15) if field == "nav_status" else (0, 2**16 - 1)
-            number = np.where((number >= 0) & (number <= limit), number, unknown)
-        values[field] = number
-    return values

@@ -19,7 +19,7 @@ from pathlib import Path
 
 import numpy as np
 
-from garrt_ais_sim.ais_csv import CsvLayout, csv_format_of, iter_csv_blocks
+from garrt_ais_sim.ais_csv import csv_format_of, iter_csv_blocks
 from garrt_ais_sim.ais_nmea import iter_nmea_blocks
 from garrt_ais_sim.ais_parquet import iter_parquet_blocks, parquet_row_groups
 from garrt_ais_sim.ais_records import (
@@ -131,8 +131,6 @@ def iter_blocks(
     """The piece block by block: positions (the fields asked for; the others unknown), static
     reports, a summary and the input bytes of each block."""
     if piece.format == "csv":
-        if piece.start == 0:
-            CsvLayout.of(piece)  # a bad header is an error before anything is read
         yield from iter_csv_blocks(piece, fields, threads=threads)
     elif piece.format == "nmea":
         yield from iter_nmea_blocks(piece)

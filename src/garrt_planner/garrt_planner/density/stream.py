@@ -144,7 +144,9 @@ class PartialDensity:
         self.summary = self.summary.merge(other.summary)
         self.vessels = np.union1d(self.vessels, other.vessels)
         self.timelines += other.timelines
-        if len(self.timelines) > 1 and sum(map(len, self.timelines[1:])) > len(self.timelines[0]):  # amortised
+        if len(self.timelines) > 1 and sum(map(len, self.timelines[1:])) > len(
+            self.timelines[0]
+        ):  # amortised
             self.timelines = [VesselTimeline.concatenate(self.timelines)]
         self.sample = _smallest_keys(self.sample, other.sample, sample_size)
         self.rows += other.rows
