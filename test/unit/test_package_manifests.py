@@ -28,6 +28,8 @@ ROSDEP_KEYS = {
     "rosbags": "python3-rosbags-pip",
     "pyarrow": "python3-pyarrow",
     "dask": "python3-dask",
+    "tqdm": "python3-tqdm",
+    "numba": "python3-numba",
 }
 
 
