@@ -19,7 +19,7 @@ from pathlib import Path
 
 import numpy as np
 
-from garrt_ais_sim.ais_csv import csv_format_of, iter_csv_blocks
+from garrt_ais_sim.ais_csv import CsvLayout, csv_format_of, iter_csv_blocks
 from garrt_ais_sim.ais_nmea import iter_nmea_blocks
 from garrt_ais_sim.ais_parquet import iter_parquet_blocks, parquet_row_groups
 from garrt_ais_sim.ais_records import (
@@ -65,8 +65,16 @@ def ais_format_of(path: str | Path) -> str:
 
 
 def file_pieces(path: str | Path, piece_bytes: int = PIECE_BYTES) -> list[AisPiece]:
-    """One file's pieces; InputError when it is not an AIS file of a known format."""
-    path = Path(path)
+    """One file's pieces; InputError when it is not an AIS file of a known format (a CSV header is
+    checked for every column the readers need)."""
+    pieces = _pieces(Path(path), piece_bytes)
+    for piece in pieces:
+        if piece.format == "csv" and piece.start == 0:
+            CsvLayout.of(piece)
+    return pieces
+
+
+def _pieces(path: Path, piece_bytes: int) -> list[AisPiece]:
     if not path.exists():
         raise InputError(f"{path}: no such AIS file or bag")
     if _is_bag(path):

@@ -143,6 +143,7 @@ def build_density_grids_dask(
     """
     if any(isinstance(v.bandwidth_m, str) for v in variants):
         raise InputError("--engine dask needs a bandwidth in metres, not a selector")
+    plan_pieces(paths, piece_bytes)  # every file checked before the grid and the cluster
     plan = BinningPlan.of(variants, sample_size, threads=False)
     start = time.perf_counter()
     with _connected(

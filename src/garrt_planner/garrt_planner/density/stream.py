@@ -358,9 +358,9 @@ def build_density_grids(
     """
     if any(isinstance(v.bandwidth_m, str) for v in variants):
         return _in_memory(paths, variants, sample_size)
-    plan = BinningPlan.of(variants, sample_size)
     start = time.perf_counter()
-    pieces = plan_pieces(paths, piece_bytes)
+    pieces = plan_pieces(paths, piece_bytes)  # every file checked first
+    plan = BinningPlan.of(variants, sample_size)
     bar = ReadProgress(pieces, "reading", progress)
     total, waiting = PartialDensity.empty(plan), []
     try:
