@@ -7,7 +7,8 @@ import json
 import numpy as np
 import pytest
 
-from data_paths import shared_data
+from data_paths import REPO, shared_data
+from garrt_ais_sim.ais_records import KNOT_M_S
 from garrt_planner.cli import main
 from garrt_planner.density.grid import DensityGrid
 
@@ -100,3 +101,28 @@ def test_progress_on_stderr_and_quiet(tmp_path, capsys):
     assert captured.err == "" and json.loads(captured.out)["rows_per_s"] > 0
     assert main([*argv, "--out", str(tmp_path / "c.npz"), "--dashboard"]) == 2
     assert "need --engine dask" in capsys.readouterr().err
+
+
+def test_density_defaults_come_from_density_params(tmp_path):
+    """The command line, the scenario loader and the simulated bridge's density_node parameters take
+    bandwidth, resolution and SOG range from DensityParams, the one place they are written."""
+    from garrt_planner.bridge.suite_setup import density_parameters
+    from garrt_planner.cli import build_parser
+    from garrt_planner.density.params import DensityParams
+    from garrt_planner.planning.scenario import DENSITY_DEFAULTS, load_scenario
+
+    defaults = DensityParams((0.0, 0.0, 1.0, 1.0))
+    args = build_parser("density").parse_args(
+        ["density", "a.nmea", "--bbox", "0", "0", "1", "1", "--out", "g.npz"]
+    )
+    assert (float(args.bandwidth[0]), args.resolution) == (defaults.bandwidth_m, defaults.resolution_m)
+    assert args.sog_min * KNOT_M_S == pytest.approx(defaults.sog_min_m_s)
+    assert args.sog_max * KNOT_M_S == pytest.approx(defaults.sog_max_m_s)
+    assert (DENSITY_DEFAULTS["bandwidth_m"], DENSITY_DEFAULTS["resolution_m"]) == (
+        defaults.bandwidth_m,
+        defaults.resolution_m,
+    )
+    scenario = load_scenario(REPO / "config" / "synthetic_head_on.yaml")  # no density section
+    node = density_parameters(scenario, (10.4, 55.46, 10.6, 55.54), [tmp_path / "traffic.nmea"], None)
+    assert (node["bandwidth_m"], node["resolution_m"]) == (defaults.bandwidth_m, defaults.resolution_m)
+    assert node["sog_min_kn"] * KNOT_M_S == pytest.approx(defaults.sog_min_m_s)
