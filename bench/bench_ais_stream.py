@@ -139,12 +139,25 @@ def measure(paths: list[str], tmp: Path) -> dict:
     for kind in ("numpy", "dask1", "dask2"):
         result[kind]["ratio_to_pyarrow"] = result[kind]["rows_per_s"] / reference
     result["dask_speedup_2_over_1"] = result["dask1"]["seconds"] / result["dask2"]["seconds"]
+    result.update(per_cpu(result))
     grids = {kind: np.load(tmp / f"{kind}.npy") for kind in ("numpy", "dask1", "dask2")}
     result["max_abs_grid_difference_between_engines"] = float(
         max(np.abs(grids[k] - grids["numpy"]).max() for k in grids)
     )
     result["load_average_1min_at_end"] = os.getloadavg()[0]
     return result
+
+
+def per_cpu(result: dict) -> dict:
+    """Rows per CPU-second of each engine, and the dask speed-up that 2 free cores would give at the
+    per-CPU rate measured: on a shared machine the wall-clock speed-up measures the others' load."""
+    for kind in ("numpy", "dask1", "dask2"):
+        result[kind]["rows_per_cpu_s"] = result[kind]["rows"] / result[kind]["cpu_s"]
+    efficiency = result["dask2"]["rows_per_cpu_s"] / result["dask1"]["rows_per_cpu_s"]
+    return {
+        "dask2_rows_per_cpu_s_over_dask1": efficiency,
+        "dask_speedup_with_2_free_cores_estimate": 2 * efficiency,
+    }
 
 
 def main(quick: bool = False) -> int:
@@ -192,7 +205,8 @@ def main(quick: bool = False) -> int:
             ratio = f", {row['ratio_to_pyarrow']:.2f} of pyarrow" if "ratio_to_pyarrow" in row else ""
             print(f"  {kind:<8}{row['rows_per_s'] / 1e6:6.2f} M rows/s{ratio}, peak RSS {rss:,.0f} MB, "
                   f"{row['cores_used']:.2f} cores busy (load before {row['load_average_1min_before']:.1f})")  # fmt: skip
-        print(f"  dask speed-up 2 workers over 1: {archive['dask_speedup_2_over_1']:.2f}")
+        print(f"  dask speed-up 2 workers over 1: {archive['dask_speedup_2_over_1']:.2f} measured; per CPU-second "
+              f"2 workers do {archive['dask2_rows_per_cpu_s_over_dask1']:.2f} of 1 worker's rows")  # fmt: skip
     print(json.dumps(results["targets"]))
     if quick:
         return 0
