@@ -26,6 +26,7 @@
   <exec_depend>python3-matplotlib</exec_depend>
   <exec_depend>python3-kdepy-pip</exec_depend>
   <exec_depend>python3-dask</exec_depend>
+  <exec_depend>python3-tqdm</exec_depend>
   <exec_depend>python3-distributed</exec_depend>
   <exec_depend>lifecycle_msgs</exec_depend>
   <exec_depend>std_srvs</exec_depend>
