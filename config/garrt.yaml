@@ -27,9 +27,7 @@ enc_map_node:
 density_node:
   ros__parameters:
     bbox: [10.40, 55.46, 10.60, 55.54]   # the strait, deg: lon_min, lat_min, lon_max, lat_max
-    draught_classes: [0.0, 8.0]
-    bandwidth_m: 200.0
-    resolution_m: 50.0
+    draught_classes: [0.0, 8.0]   # bandwidth_m, resolution_m, SOG range: DensityParams' defaults
 
 planner_node:
   ros__parameters:

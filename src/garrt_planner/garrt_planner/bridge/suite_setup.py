@@ -22,11 +22,15 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from garrt_ais_sim.ais_records import KNOT_M_S
 from garrt_ais_sim.own_ship_simulation import LOOKAHEAD_LENGTHS
 from garrt_enc.errors import InputError
 from garrt_enc.local_frame import LocalFrame
+from garrt_planner.encounter.kinematics import default_yaw_time_constant
 from garrt_planner.planning.scenario import (
+    DENSITY_DEFAULTS,
     DENSITY_PAD_BANDWIDTHS,
+    GeoVessel,
     Scenario,
     chart_paths,
     density_origin,
@@ -110,7 +114,7 @@ def map_frame(scenario: Scenario) -> LocalFrame:
 def density_bbox(chart_bounds: tuple[float, float, float, float], scenario: Scenario) -> list[float]:
     """The density region R: the chart (or its geofilter) grown by DENSITY_PAD_BANDWIDTHS bandwidths."""
     box = list(scenario.chart.get("geofilter") or chart_bounds)
-    bandwidth_m = scenario.density["bandwidth_m"] if scenario.density else 200.0
+    bandwidth_m = (scenario.density or DENSITY_DEFAULTS)["bandwidth_m"]
     pad_lat = DENSITY_PAD_BANDWIDTHS * bandwidth_m / 111_320.0
     pad_lon = pad_lat / max(math.cos(math.radians(0.5 * (box[1] + box[3]))), 1e-6)
     return [float(v) for v in (box[0] - pad_lon, box[1] - pad_lat, box[2] + pad_lon, box[3] + pad_lat)]
@@ -145,10 +149,10 @@ def density_parameters(
     else:
         grid["ais_paths"] = [str(p) for p in (density_ais or density["ais"])]
         grid["bbox"] = density_bbox(chart_bounds, scenario)
-        grid["bandwidth_m"] = float(density.get("bandwidth_m", 200.0))
-        grid["resolution_m"] = float(density.get("resolution_m", 50.0))
-        if "sog_kn" in density:
-            grid["sog_min_kn"], grid["sog_max_kn"] = (float(v) for v in density["sog_kn"])
+        settings = {**DENSITY_DEFAULTS, **density}
+        grid["bandwidth_m"] = float(settings["bandwidth_m"])
+        grid["resolution_m"] = float(settings["resolution_m"])
+        grid["sog_min_kn"], grid["sog_max_kn"] = (float(v) for v in settings["sog_kn"])
     if cache_dir is not None:
         grid["cache_dir"] = str(cache_dir)
     return grid
@@ -171,6 +175,13 @@ def planner_parameters(scenario: Scenario) -> dict[str, Any]:
     }
 
 
+def yaw_time_constant(own: GeoVessel) -> float:
+    """The own ship's Nomoto T: the scenario's, or the planner's default for its length and speed."""
+    if own.yaw_time_constant_s is not None:
+        return own.yaw_time_constant_s
+    return default_yaw_time_constant(own.length_m, own.speed_kn * KNOT_M_S)
+
+
 def own_ship_parameters(scenario: Scenario, route: list[tuple[float, float]]) -> dict[str, Any]:
     """own_ship_node's parameters: the ship model, its controller and the route it sails back to."""
     own = scenario.own_ship
@@ -183,7 +194,7 @@ def own_ship_parameters(scenario: Scenario, route: list[tuple[float, float]]) ->
         "draught_m": own.draught_m,
         "turning_radius_m": own.turning_radius_m,
         "beam_m": float(own.beam_m) if own.beam_m is not None else math.nan,
-        "nomoto_time_constant_s": own.yaw_time_constant_s,
+        "nomoto_time_constant_s": yaw_time_constant(own),
         "lookahead_m": LOOKAHEAD_LENGTHS * own.length_m,
         "nominal_route_latlon": [float(v) for point in route for v in point],
     }

@@ -14,7 +14,6 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from functools import cached_property
 from typing import Protocol
 
 import numpy as np
@@ -38,7 +37,8 @@ class Term(Protocol):
     def motion_costs(self, motions: Motions) -> np.ndarray: ...
 
     def motion_bounds(self, motions: Motions) -> tuple[np.ndarray, np.ndarray]:
-        """Lower and upper bounds of motion_costs, cheaper than the costs."""
+        """Lower and upper bounds of motion_costs, cheaper than the costs (infinite for a motion whose
+        curve does not exist)."""
         ...
 
     @property
@@ -72,9 +72,8 @@ class DensityTerm:
     weight: float
     density: DensityField
 
-    @cached_property
-    def _values(self) -> np.ndarray:
-        return np.ascontiguousarray(self.density.values, dtype=np.float64)
+    def __post_init__(self) -> None:  # the grid as the compiled integral reads it, once
+        object.__setattr__(self, "_values", np.ascontiguousarray(self.density.values, dtype=np.float64))
 
     def motion_costs(self, motions: Motions) -> np.ndarray:
         grid = self.density
@@ -83,7 +82,8 @@ class DensityTerm:
         )
 
     def motion_bounds(self, motions: Motions) -> tuple[np.ndarray, np.ndarray]:
-        return np.zeros(len(motions)), self.weight * motions.length  # 0 <= 1 - F <= 1
+        high = self.weight * motions.length  # 0 <= 1 - F <= 1; a motion that does not exist costs infinitely
+        return np.where(np.isfinite(high), 0.0, np.inf), high
 
     @property
     def bound_rate(self) -> float:
