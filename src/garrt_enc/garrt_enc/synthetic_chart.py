@@ -21,7 +21,10 @@ from pyogrio import raw
 from garrt_enc.local_frame import LocalFrame
 
 SYNTHETIC_ORIGIN = (55.5, 10.5)  # (lat, lon) of the strait's centre, degrees
-CHART_VERSION = 1  # bump when the geometry changes: the cached file name carries it
+CHART_VERSION = 2  # bump when the geometry changes: the cached file name carries it
+# The strait is drawn in local metres; its edges are written in steps of at most this, so that the
+# lon/lat file keeps them straight in metres whatever a reader assumes between two vertices.
+EDGE_STEP_M = 100.0
 HALF_LENGTH_M, HALF_WIDTH_M = 5000.0, 3000.0
 COAST_STEP_M = 25.0
 DREDGED_DEPTH_M = 12.0
@@ -156,7 +159,8 @@ def write_synthetic_chart(path: str | Path) -> Path:
     frame = LocalFrame(*SYNTHETIC_ORIGIN)
     for index, (layer, features) in enumerate(_layers_local().items()):
         geometry_type, first, second = _SCHEMA[layer]
-        geometries = frame.geometry_to_geodetic(np.array([f[0] for f in features], dtype=object))
+        local = shapely.segmentize(np.array([f[0] for f in features], dtype=object), EDGE_STEP_M)
+        geometries = frame.geometry_to_geodetic(local)
         names = [name for name in (first, second) if name is not None]
         values = [np.array([f[1 + k] for f in features], dtype=float) for k in range(len(names))]
         raw.write(
