@@ -187,7 +187,8 @@ def test_stand_on_keeps_the_nominal_route(launch, probe):
     # the route as the ship sails it, from its position and course: no deviation from the route's line
     start, end = points[0], points[-1]
     along = (end - start) / np.linalg.norm(end - start)
-    offsets = np.abs(np.cross(along, points - start))
+    rel = points - start
+    offsets = np.abs(along[0] * rel[:, 1] - along[1] * rel[:, 0])
     assert offsets.max() < 5.0 and "the waypoints are the nominal route" in plan.message
 
 
