@@ -11,7 +11,14 @@ by the simulated own ship (its hull in the water, its track within the plan's cr
 Writes bench/results/verify.json (counts by status, violations, simulated groundings and strays,
 planning-time percentiles, time).
 
-    python bench/verify_random_queries.py [--queries 1000] [--seed 1]
+With `--baseline REV` the same queries are also planned by the planner of an earlier commit (its
+src/ unpacked by `git archive` and run in a subprocess), and each of its plans is judged as the ship
+would sail it: from its position and course, turning at its turning radius towards the first waypoint
+and through each later one by the fillet of the corner, hull at half the beam (planning/track.py's
+fillet_track, then the same verifier and simulation): the NO_PATH rate and the violations before and
+after, side by side.
+
+    python bench/verify_random_queries.py [--queries 1000] [--seed 1] [--baseline 1cced7b]
 """
 
 from __future__ import annotations
@@ -20,7 +27,9 @@ import argparse
 import json
 import math
 import os
+import subprocess
 import sys
+import tempfile
 import time
 from collections import Counter
 from pathlib import Path
@@ -34,6 +43,7 @@ for _package in ("garrt_enc", "garrt_ais_sim", "garrt_planner"):
 
 from garrt_planner.encounter.kinematics import OwnShip, Vessel  # noqa: E402
 from garrt_planner.planning.planner import PlannerParameters, PlanningProblem, Status, plan  # noqa: E402
+from garrt_planner.planning.track import fillet_track, track_corners  # noqa: E402
 from garrt_planner.planning.verify import check_simulated, verify_waypoints  # noqa: E402
 from garrt_planner.search.rrt_star import SearchParameters  # noqa: E402
 
@@ -120,9 +130,91 @@ def random_query(areas: dict, rng: np.random.Generator, index: int):
     return simplified, raw, own, (float(goal[0]), float(goal[1])), targets
 
 
-def run_queries(areas: dict, count: int, seed: int = 1, progress: bool = True, search: dict = SEARCH) -> dict:
+# Run by the earlier commit's Python: its planner on the queries, in its own process.
+BASELINE_RUNNER = """
+import json, sys
+for package in ("garrt_enc", "garrt_ais_sim", "garrt_planner"):
+    sys.path.insert(0, f"{sys.argv[1]}/src/{package}")
+from garrt_enc.area_builder import build_navigable_area
+from garrt_enc.chart_reader import read_charts
+from garrt_planner.kinematics import OwnShip, Vessel
+from garrt_planner.planner import PlannerParameters, PlanningProblem, plan
+from garrt_planner.rrt_star import SearchParameters
+spec = json.load(open(sys.argv[2]))
+chart = read_charts([spec["cell"]])
+areas = {d: build_navigable_area(chart, d, spec["clearance_m"], spec["geofilter"], simplify_m=spec["simplify_m"])[0]
+         for d in spec["draughts_m"]}
+out = []
+for q in spec["queries"]:
+    problem = PlanningProblem(areas[q["draught_m"]], OwnShip(*q["own"]), tuple(q["goal"]),
+                              [Vessel(*t) for t in q["targets"]], plan_without_risk=True)
+    result = plan(problem, PlannerParameters(w1=0.0, w2=1.0, search=SearchParameters(seed=q["seed"], **spec["search"])))
+    points = None if result.points is None else result.points.tolist()
+    out.append({"status": result.status.name, "points": points})
+json.dump(out, open(sys.argv[3], "w"))
+"""
+
+
+def _query_record(own: OwnShip, goal: tuple, targets: list, seed: int) -> dict:
+    return {"draught_m": own.draught, "seed": seed, "goal": list(goal),
+            "own": [own.east, own.north, own.course, own.speed, own.length, 0, own.draught, own.turning_radius],
+            "targets": [[t.east, t.north, t.course, t.speed, t.length, t.mmsi] for t in targets]}  # fmt: skip
+
+
+def baseline_plans(revision: str, queries: list[dict], search: dict) -> list[dict]:
+    """The earlier commit's planner on the queries: [{status, points}] in order."""
+    with tempfile.TemporaryDirectory() as tmp:
+        archive = subprocess.run(
+            ["git", "-C", str(REPO), "archive", revision, "src"], capture_output=True, check=True
+        )
+        subprocess.run(["tar", "-x", "-C", tmp], input=archive.stdout, check=True)
+        spec = {"cell": str(CELL), "clearance_m": CLEARANCE_M, "geofilter": list(GEOFILTER), "simplify_m": SIMPLIFY_M,
+                "draughts_m": list(DRAUGHTS_M), "search": search, "queries": queries}  # fmt: skip
+        (Path(tmp) / "queries.json").write_text(json.dumps(spec))
+        subprocess.run([sys.executable, "-c", BASELINE_RUNNER, tmp, f"{tmp}/queries.json", f"{tmp}/plans.json"],
+                       check=True)  # fmt: skip
+        return json.loads((Path(tmp) / "plans.json").read_text())
+
+
+def judge_baseline(plans: list[dict], judged: list[tuple]) -> dict:
+    """The earlier plans as the ship sails them (see the module docstring): counts of what they do."""
+    statuses: Counter = Counter(p["status"] for p in plans)
+    water, unsailable, groundings, examples = 0, 0, 0, []
+    for i, (p, (raw, own, goal, targets)) in enumerate(zip(plans, judged, strict=True)):
+        if p["status"] not in {s.name for s in FOLLOWABLE} or not p["points"]:
+            continue
+        points = np.array(p["points"], float)
+        track = fillet_track(own.position, own.course, points[1:], own.turning_radius)
+        if track is None:  # corners the ship cannot turn at its radius
+            unsailable += 1
+            continue
+        corners, wheel_over = track_corners(track)
+        rows = np.column_stack([corners[:, 1], corners[:, 0], wheel_over])
+        check = verify_waypoints(rows, own.turning_radius, own, goal, raw.geometry, targets, p["status"])
+        found = [v for v in check.violations if v.kind == "water"]
+        water += bool(found)
+        sailed = check_simulated(rows, own, raw.geometry, math.inf)
+        groundings += any(v.kind == "water" for v in sailed.violations)
+        if found and len(examples) < 20:
+            examples.append(
+                {"query": i, "worst_excursion_m": check.worst_excursion_m, "violation": str(found[0])}
+            )
+    return {"statuses": dict(sorted(statuses.items())), "plans_leaving_safe_water": water,
+            "plans_with_corners_too_tight_to_sail": unsailable, "simulated_groundings": groundings,
+            "examples": examples}  # fmt: skip
+
+
+def run_queries(
+    areas: dict,
+    count: int,
+    seed: int = 1,
+    progress: bool = True,
+    search: dict = SEARCH,
+    baseline: str | None = None,
+) -> dict:
     """Plan and verify `count` random queries; the summary that verify.json holds."""
     rng = np.random.default_rng(seed)
+    records, judged = [], []
     statuses: Counter = Counter()
     violations: list[dict] = []
     simulated: list[dict] = []
@@ -130,6 +222,8 @@ def run_queries(areas: dict, count: int, seed: int = 1, progress: bool = True, s
     start = time.perf_counter()
     for i in range(count):
         simplified, raw, own, goal, targets = random_query(areas, rng, i)
+        records.append(_query_record(own, goal, targets, seed * 100003 + i))
+        judged.append((raw, own, goal, targets))
         problem = PlanningProblem(simplified, own, goal, targets, plan_without_risk=True)
         params = PlannerParameters(w1=0.0, w2=1.0, search=SearchParameters(seed=seed * 100003 + i, **search))
         result = plan(problem, params)
@@ -151,7 +245,17 @@ def run_queries(areas: dict, count: int, seed: int = 1, progress: bool = True, s
                   f"{dict(statuses)}", file=sys.stderr, flush=True)  # fmt: skip
     times = np.array(planning_times)
     budget = search["time_budget_s"]
+    before = None
+    if baseline is not None:
+        if progress:
+            print(
+                f"verify_random_queries: the planner of {baseline} on the same queries ...",
+                file=sys.stderr,
+                flush=True,
+            )
+        before = {"revision": baseline, **judge_baseline(baseline_plans(baseline, records, search), judged)}
     return {
+        "baseline": before,
         "queries": count,
         "seed": seed,
         "chart": CELL.name,
@@ -188,10 +292,11 @@ def main() -> int:
     parser.add_argument("--queries", type=int, default=1000)
     parser.add_argument("--seed", type=int, default=1)
     parser.add_argument("--out", type=Path, default=RESULT)
+    parser.add_argument("--baseline", metavar="REV", help="also plan the queries with this commit's planner")
     args = parser.parse_args()
     print("verify_random_queries: building the navigable areas ...", file=sys.stderr, flush=True)
     areas = build_areas()
-    summary = run_queries(areas, args.queries, args.seed)
+    summary = run_queries(areas, args.queries, args.seed, baseline=args.baseline)
     args.out.parent.mkdir(parents=True, exist_ok=True)
     args.out.write_text(json.dumps(summary, indent=1) + "\n")
     keys = (
@@ -201,6 +306,7 @@ def main() -> int:
         "simulated_strays_beyond_allowance",
         "planning_time_s",
         "seconds",
+        "baseline",
     )
     print(json.dumps({k: summary[k] for k in keys}))
     return 1 if summary["violations"] or summary["simulated_groundings"] else 0
