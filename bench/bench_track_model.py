@@ -39,7 +39,7 @@ SCENARIO = REPO / "config" / "chesapeake_head_on.yaml"
 ITERATIONS = 4000
 REPEATS = 5
 LANE_OFFSET_M, LANE_SIGMA_M, RESOLUTION_M = 300.0, 200.0, 50.0
-INTERPRETED_ITERATIONS = 300  # interpreted loops are slow: fewer iterations, the rate is what counts
+INTERPRETED_ITERATIONS = ITERATIONS  # the same tree sizes, for a fair rate
 RESULT = REPO / "bench" / "results" / "track_model.json"
 
 
