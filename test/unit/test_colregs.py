@@ -6,10 +6,18 @@ import math
 
 import numpy as np
 import pytest
+from encounter_geometries import GEOMETRIES, range_rate, relative_bearing_deg
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from garrt_planner.encounter.colregs import ColregsParameters, Encounter, SideRule, assess, classify
+from garrt_planner.encounter.colregs import (
+    Assessment,
+    ColregsParameters,
+    Encounter,
+    assess,
+    classify,
+    side_rules,
+)
 from garrt_planner.encounter.kinematics import TargetSet, Vessel, cpa_tcpa
 from garrt_planner.encounter.target_domain import (
     domain_semi_axes,
@@ -26,33 +34,26 @@ def at(bearing_deg: float, distance: float, course_deg: float, speed: float) -> 
     return Vessel(distance * math.sin(b), distance * math.cos(b), math.radians(course_deg), speed, 150.0, 9)
 
 
-@pytest.mark.parametrize(
-    ("target", "encounter"),
-    [
-        (at(0.0, 3000.0, 180.0, 5.0), Encounter.HEAD_ON),
-        (at(10.0, 3000.0, 190.0, 5.0), Encounter.HEAD_ON),
-        (at(10.0, 3000.0, 215.0, 5.0), Encounter.CROSSING_GIVE_WAY),  # 35 deg off reciprocal
-        (at(45.0, 3000.0, 270.0, 5.0), Encounter.CROSSING_GIVE_WAY),  # from starboard
-        (at(100.0, 3000.0, 300.0, 5.0), Encounter.CROSSING_GIVE_WAY),  # 100 deg: still before the beam + 22.5
-        (at(-45.0, 3000.0, 90.0, 5.0), Encounter.CROSSING_STAND_ON),  # from port
-        (at(0.0, 1000.0, 0.0, 3.0), Encounter.OVERTAKING),  # slower ship ahead, same course
-        (at(180.0, 1000.0, 0.0, 9.0), Encounter.OVERTAKEN),  # faster ship astern
-        (at(130.0, 1000.0, 330.0, 9.0), Encounter.OVERTAKEN),  # 130 deg: abaft own beam + 22.5
-    ],
-)
-def test_classification_by_bearing_and_course(target, encounter):
-    assert classify(OWN, target) == encounter
+@pytest.mark.parametrize("geometry", GEOMETRIES, ids=[g.name for g in GEOMETRIES])
+def test_encounter_classes_follow_rules_13_to_15(geometry):
+    own, target = geometry.own(), geometry.target()
+    # the case is what it says it is (independent trigonometry), and the two are closing
+    for seen, meant in ((relative_bearing_deg(own, target), geometry.bearing_from_own_deg),
+                        (relative_bearing_deg(target, own), geometry.bearing_from_target_deg)):  # fmt: skip
+        assert (seen - meant + 180.0) % 360.0 - 180.0 == pytest.approx(0.0, abs=1e-9)
+    assert range_rate(own, target) < 0.0, "a rule 13-15 encounter needs converging vessels"
+    assert classify(own, target) == geometry.expected, geometry.rule
 
 
-def test_overtaking_sector_is_the_rule_13_limit():
-    params = ColregsParameters()
-    assert params.overtaking_sector_deg == 112.5
-    inside = Vessel(0.0, 0.0, 0.0, 8.0, 180.0)
-    ahead = at(0.0, 1000.0, 0.0, 3.0)
-    assert classify(inside, ahead) == Encounter.OVERTAKING
-    # own ship 110 deg off the target's bow (before 22.5 deg abaft its beam): a crossing, not overtaking
-    target = Vessel(0.0, 1000.0, math.radians(250.0), 3.0, 150.0)
-    assert classify(inside, target) != Encounter.OVERTAKING
+def test_the_overtaking_sector_is_the_rule_13_limit_and_speed_does_not_decide():
+    assert ColregsParameters().overtaking_sector_deg == 112.5  # 90 + 22.5 deg
+    # A slower ship 120 deg on the starboard quarter, converging: it comes up from abaft the beam.
+    converging = at(120.0, 1000.0, 270.0, 4.0)
+    assert range_rate(OWN, converging) < 0.0
+    assert classify(OWN, converging) == Encounter.OVERTAKEN
+    # The same ship opening (course reversed) comes up with nobody: no overtaking either way.
+    opening = at(120.0, 1000.0, 90.0, 4.0)
+    assert classify(OWN, opening) not in (Encounter.OVERTAKING, Encounter.OVERTAKEN)
 
 
 def test_cpa_tcpa_of_a_head_on_pass():
@@ -104,24 +105,66 @@ def test_domain_closed_form_matches_dense_sampling(edge, course, speed, t0, dura
     assert points_in_domains(body, semi)[0].any() == (q.min() < 1.0)
 
 
-@settings(max_examples=60, deadline=None)
+def _ahead_and_starboard(
+    own_points: np.ndarray, times: np.ndarray, target: Vessel
+) -> tuple[np.ndarray, np.ndarray]:
+    """The own ship relative to the moving target, as (ahead, to starboard) of its bow: the relative
+    position over the target's heading as complex numbers east + i north; starboard is clockwise, the
+    negative imaginary part."""
+    target_at = np.column_stack([target.east + times * target.speed * math.sin(target.course),
+                                 target.north + times * target.speed * math.cos(target.course)])  # fmt: skip
+    relative = (own_points[:, 0] - target_at[:, 0]) + 1j * (own_points[:, 1] - target_at[:, 1])
+    seen = relative / complex(math.sin(target.course), math.cos(target.course))
+    return seen.real, -seen.imag
+
+
+CROSSING_LIMIT_M = 800.0
+
+
+@settings(max_examples=80, deadline=None)
 @given(
     st.tuples(coordinate, coordinate, coordinate, coordinate),
     st.floats(0.0, 2.0 * math.pi),
-    st.sampled_from([0, 1]),
+    st.sampled_from([Encounter.HEAD_ON, Encounter.CROSSING_GIVE_WAY]),
 )
-def test_side_rule_closed_form_matches_dense_sampling(edge, course, axis):
+def test_side_rules_match_the_rules_by_dense_sampling(edge, course, encounter):
+    """Head-on: abeam of the target only on its port side. Crossing give-way: never across its track
+    0..limit ahead of it. Checked on 20,001 samples of the edge in the target's frame."""
     target = Vessel(100.0, -50.0, course, 4.0, 150.0)
-    targets = TargetSet([target])
+    (rule,) = side_rules([Assessment(target, encounter, 0.0, 0.0, True)],
+                         ColregsParameters(crossing_ahead_limit_m=CROSSING_LIMIT_M))  # fmt: skip
     start, end = np.array(edge[:2]), np.array(edge[2:])
-    a, b = targets.body_motion(start[None], end[None], np.array([0.0]), np.array([300.0]))
-    rule = SideRule(0, crossing_axis=axis, sign=-1.0)
+    a, b = TargetSet([target]).body_motion(start[None], end[None], np.array([0.0]), np.array([300.0]))
     exact = bool(rule.violated(a[0], b[0])[0])
     s = np.linspace(0.0, 1.0, 20001)
-    body = targets.body_points(start + s[:, None] * (end - start), 300.0 * s)[0]
-    crossing, other = body[:, axis], body[:, 1 - axis]
+    ahead, starboard = _ahead_and_starboard(start + s[:, None] * (end - start), 300.0 * s, target)
+    crossing, other = (ahead, starboard) if encounter == Encounter.HEAD_ON else (starboard, ahead)
     changes = np.flatnonzero(np.sign(crossing[:-1]) != np.sign(crossing[1:]))
-    if len(changes) and abs(other[changes[0]]) > 1.0:
-        assert exact == (other[changes[0]] > 0.0)
-    if not len(changes) and abs(crossing).min() > 1.0:
-        assert not exact
+    if not len(changes):
+        if np.abs(crossing).min() > 1.0:
+            assert not exact
+        return
+    at = other[changes[0]]  # a straight relative motion crosses a line once
+    if encounter == Encounter.HEAD_ON and abs(at) > 1.0:
+        assert exact == (at > 0.0), f"abeam {at:.1f} m to starboard"
+    if encounter == Encounter.CROSSING_GIVE_WAY and min(abs(at), abs(at - CROSSING_LIMIT_M)) > 1.0:
+        assert exact == (0.0 < at < CROSSING_LIMIT_M), f"crossing {at:.1f} m ahead"
+
+
+def test_crossing_ahead_is_forbidden_only_within_the_limit():
+    """A target at the origin heading east at 5 m/s; the own ship crosses its track northwards at t = 100 s."""
+    target = Vessel(0.0, 0.0, math.pi / 2.0, 5.0, 150.0)
+    (rule,) = side_rules([Assessment(target, Encounter.CROSSING_GIVE_WAY, 0.0, 0.0, True)])
+    limit = ColregsParameters().crossing_ahead_limit_m
+    assert limit == 1852.0  # one nautical mile (the package README gives the reasons)
+    targets = TargetSet([target])
+
+    def crosses_at(east: float) -> bool:  # own ship from 300 m south to 300 m north of the track
+        start, end = np.array([[east, -300.0]]), np.array([[east, 300.0]])
+        a, b = targets.body_motion(start, end, np.array([50.0]), np.array([150.0]))
+        return bool(rule.violated(a[0], b[0])[0])
+
+    at_crossing = 500.0  # the target's east at t = 100 s
+    assert not crosses_at(at_crossing - 200.0)  # astern
+    assert crosses_at(at_crossing + 200.0) and crosses_at(at_crossing + limit - 10.0)  # close ahead
+    assert not crosses_at(at_crossing + limit + 10.0)  # far ahead: no close-quarters situation

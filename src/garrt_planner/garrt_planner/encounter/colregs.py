@@ -1,22 +1,27 @@
 """COLREGs rules 13-15: risk of collision, encounter classification and the passing-side rules.
 
 Sectors (degrees, documented defaults, all named parameters of `ColregsParameters`):
-- Overtaking (rule 13): a vessel coming up "from a direction more than 22.5 degrees abaft the beam"
-  of the other, i.e. inside the other's 135-degree stern sector: relative bearing beyond 112.5 deg.
-  Own ship overtaking a target -> OVERTAKING (give way, either side); a target overtaking own ship
-  -> OVERTAKEN (own ship stands on, rule 17).
+- Overtaking (rule 13) is judged from both vessels' points of view. A vessel "coming up with another
+  vessel from a direction more than 22.5 degrees abaft her beam" overtakes, whatever its speed: it
+  lies in the other's stern sector (relative bearing beyond 112.5 deg from the other's bow) and the
+  range closes. The own ship in the target's stern sector -> OVERTAKING (give way, either side; on
+  the sector's limit it is in doubt and assumes it overtakes, rule 13(c)); the target in the own
+  ship's stern sector -> OVERTAKEN (the own ship stands on, rule 17). Rule 13 applies before 14 and
+  15 ("notwithstanding anything contained in the Rules of Part B, Sections I and II").
 - Head-on (rule 14): courses reciprocal within `reciprocal_tolerance_deg` (15) and the target
   ahead within `head_on_bearing_deg` (15) -> HEAD_ON, pass port to port.
-- Crossing (rule 15): otherwise, target on own starboard side (relative bearing 0..112.5 deg)
-  -> CROSSING_GIVE_WAY (pass astern of it); on the port side -> CROSSING_STAND_ON.
+- Crossing (rule 15): otherwise, target on the own starboard side (relative bearing 0..180 deg, not
+  overtaking) -> CROSSING_GIVE_WAY; on the port side -> CROSSING_STAND_ON.
 A target is at risk when 0 <= TCPA <= `tcpa_max_s` (1200 s) and DCPA <= `dcpa_max_m` (1 nmi).
 
 Passing-side rules are evaluated in the target's body frame (x ahead, y starboard), where the own
 ship moves on a straight line along each edge:
 - HEAD_ON: whenever the own ship crosses the target's beam line (x = 0) it is on the target's port
   side (y < 0), so both ships have the other to port: port-to-port.
-- CROSSING_GIVE_WAY: whenever the own ship crosses the target's track line (y = 0) it is astern of
-  the target (x < 0): it never crosses ahead.
+- CROSSING_GIVE_WAY: the own ship never crosses the target's track line (y = 0) less than
+  `crossing_ahead_limit_m` ahead of the target (0 <= x <= limit). Rule 15 says "avoid crossing
+  ahead of the other vessel"; a crossing farther ahead than the limit is no close-quarters
+  situation (see the package README for the default).
 """
 
 from __future__ import annotations
@@ -54,6 +59,7 @@ class ColregsParameters:
     overtaking_sector_deg: float = RULE13_ABAFT_BEAM_DEG  # |relative bearing| beyond this: abaft
     head_on_bearing_deg: float = 15.0  # target within this of own bow
     reciprocal_tolerance_deg: float = 15.0  # |course difference - 180| within this
+    crossing_ahead_limit_m: float = NAUTICAL_MILE_M  # give-way: never cross the track this close ahead
     dcpa_max_m: float = NAUTICAL_MILE_M  # at risk when DCPA <= this ...
     tcpa_max_s: float = 1200.0  # ... and 0 <= TCPA <= this
 
@@ -76,15 +82,20 @@ def relative_bearing(observer: Vessel, other: Vessel) -> float:
     )
 
 
+def closing(own: Vessel, target: Vessel) -> bool:
+    """True while the range between the two decreases (one is "coming up with" the other)."""
+    return float((target.position - own.position) @ (target.velocity - own.velocity)) < 0.0
+
+
 def classify(own: Vessel, target: Vessel, params: ColregsParameters = ColregsParameters()) -> Encounter:
-    """The encounter type by relative bearings and course difference (risk not considered)."""
+    """The encounter type by relative bearings, closing and course difference (risk not considered)."""
     abaft = math.radians(params.overtaking_sector_deg)
     bearing_of_target = relative_bearing(own, target)
-    bearing_of_own = relative_bearing(target, own)
-    if abs(bearing_of_own) > abaft and own.speed > target.speed:
-        return Encounter.OVERTAKING
-    if abs(bearing_of_target) > abaft and target.speed > own.speed:
-        return Encounter.OVERTAKEN
+    if closing(own, target):
+        if abs(relative_bearing(target, own)) >= abaft:
+            return Encounter.OVERTAKING
+        if abs(bearing_of_target) > abaft:
+            return Encounter.OVERTAKEN
     reciprocal = abs(float(wrap_angle(target.course - own.course - math.pi)))
     if abs(bearing_of_target) <= math.radians(params.head_on_bearing_deg) and reciprocal <= math.radians(
         params.reciprocal_tolerance_deg
@@ -128,27 +139,37 @@ def held_encounters(assessments: list[Assessment]) -> dict[int, Encounter]:
 
 @dataclass(frozen=True)
 class SideRule:
-    """At every crossing of body axis `crossing_axis` = 0, the other body coordinate has the sign `sign`."""
+    """Where the own ship may not cross one of a target's body axes.
+
+    At a crossing of the line `crossing_axis` = 0 the other body coordinate must lie outside
+    [forbidden_from, forbidden_to] (metres; the ends belong to the forbidden part).
+    """
 
     target_index: int  # into the problem's target list
     crossing_axis: int  # 0: the target's beam line (x = 0), 1: its track line (y = 0)
-    sign: float  # required sign of the other coordinate at the crossing
+    forbidden_from: float
+    forbidden_to: float
 
     def violated(self, a: np.ndarray, b: np.ndarray) -> np.ndarray:
-        """True for each edge r(s) = A + s B (body frame, (k, 2)) crossing the line on the wrong side."""
+        """True for each edge r(s) = A + s B (body frame, (k, 2)) crossing the line in the forbidden part."""
         k, other = self.crossing_axis, 1 - self.crossing_axis
         moving = b[:, k] != 0.0
         s = np.where(moving, -a[:, k] / np.where(moving, b[:, k], 1.0), -1.0)
         crosses = moving & (s >= 0.0) & (s <= 1.0)
-        return crosses & (self.sign * (a[:, other] + s * b[:, other]) <= 0.0)
+        at = a[:, other] + s * b[:, other]
+        return crosses & (at >= self.forbidden_from) & (at <= self.forbidden_to)
 
 
-def side_rules(assessments: list[Assessment]) -> list[SideRule]:
+def side_rules(
+    assessments: list[Assessment], params: ColregsParameters = ColregsParameters()
+) -> list[SideRule]:
     """The passing-side constraints of the give-way encounters (indices follow `assessments`)."""
     rules = []
     for i, a in enumerate(assessments):
-        if a.encounter == Encounter.HEAD_ON:
-            rules.append(SideRule(i, crossing_axis=0, sign=-1.0))  # on the target's port side
-        elif a.encounter == Encounter.CROSSING_GIVE_WAY:
-            rules.append(SideRule(i, crossing_axis=1, sign=-1.0))  # astern of the target
+        if a.encounter == Encounter.HEAD_ON:  # abeam of the target only on its port side
+            rules.append(SideRule(i, crossing_axis=0, forbidden_from=0.0, forbidden_to=math.inf))
+        elif a.encounter == Encounter.CROSSING_GIVE_WAY:  # not across its track close ahead of it
+            rules.append(
+                SideRule(i, crossing_axis=1, forbidden_from=0.0, forbidden_to=params.crossing_ahead_limit_m)
+            )
     return rules

@@ -188,7 +188,7 @@ def _plan(
 
     give_way = sorted((a for a in assessments if a.encounter in GIVE_WAY), key=lambda a: a.tcpa_s)
     at_risk = [a for a in assessments if a.at_risk]
-    feasibility = Feasibility(area, own, list(problem.targets), side_rules(assessments))
+    feasibility = Feasibility(area, own, list(problem.targets), side_rules(assessments, params.colregs))
     start_body = feasibility.target_set.body_points(np.array([[own.east, own.north]]), np.zeros(1))
     inside = np.flatnonzero(points_in_domains(start_body, feasibility.semi_axes)[:, 0])
     margined = Feasibility(area, own, list(problem.targets), feasibility.side_rules, params.domain_margin_m)
