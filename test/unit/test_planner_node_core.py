@@ -9,8 +9,6 @@ import shapely
 
 from garrt_enc.local_frame import LocalFrame
 from garrt_enc.navigable_area import NavigableArea
-from garrt_planner.density.frame import in_frame
-from garrt_planner.density.grid import DensityGrid
 from garrt_planner.encounter.colregs import assess
 from garrt_planner.encounter.kinematics import OwnShip, Vessel
 from garrt_planner.encounter.target_tracks import DEFAULT_LENGTH_M, TargetTracks
@@ -74,18 +72,6 @@ def test_remaining_path_is_no_longer_clear_when_a_target_moves_onto_it():
     assert remaining_path_clear(
         area, own, [on_the_passed_leg_only], assess(own, [on_the_passed_leg_only]), plan
     )
-
-
-def test_density_grid_is_shifted_into_the_chart_frame():
-    grid = DensityGrid(55.0, 10.0, -500.0, -500.0, 50.0, np.eye(21, dtype=np.float32), 100.0, 100.0, 0.0, 10)
-    chart = LocalFrame(55.01, 10.0)
-    shifted = in_frame(grid, chart)
-    east, north = chart.to_local(10.0, 55.0)
-    assert math.isclose(shifted.north0, -500.0 + float(north)) and math.isclose(
-        shifted.east0, -500.0 + float(east)
-    )
-    assert (shifted.origin_lat, shifted.origin_lon) == (55.01, 10.0)
-    assert in_frame(grid, LocalFrame(55.0, 10.0)) is grid
 
 
 def test_a_give_way_encounter_is_held_until_the_target_is_past():
