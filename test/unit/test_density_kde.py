@@ -2,8 +2,13 @@
 
 from __future__ import annotations
 
+import functools
+import gzip
+from pathlib import Path
+
 import numpy as np
 import pytest
+from pyais.stream import IterMessages
 from scipy import linalg
 from scipy.signal import fftconvolve
 from scipy.stats import gaussian_kde
@@ -120,13 +125,41 @@ def test_bandwidth_selectors_scale_with_the_data():
     assert select_bandwidth(east, north, "scott")[1] == pytest.approx(np.std(east, ddof=1) * 5000 ** (-1 / 6))
 
 
+@functools.cache
+def _decode_with_pyais(path: Path) -> dict:
+    """An independent pass over the DMA file with pyais directly (not the project's readers): every
+    vessel position (types 1, 2, 3, 18, 19, 27) as (mmsi, lon, lat, SOG kn), and each vessel's draught
+    from its latest type 5 with one (> 0; 0 means not available)."""
+    with gzip.open(path) as stream:
+        sentences = [line.rstrip(b"\r\n") for line in stream if line.startswith(b"!")]
+    positions, draught, type5, mmsis = [], {}, 0, set()
+    for message in IterMessages(sentences):
+        decoded = message.decode()
+        mmsis.add(decoded.mmsi)
+        if decoded.msg_type in (1, 2, 3, 18, 19, 27):
+            positions.append((decoded.mmsi, decoded.lon, decoded.lat, decoded.speed))
+        elif decoded.msg_type == 5:
+            type5 += 1
+            if decoded.draught and decoded.draught > 0:
+                draught[decoded.mmsi] = decoded.draught
+    return {"positions": positions, "draught": draught, "type5": type5, "mmsis": len(mmsis)}
+
+
+def _moving_in(data: dict, box: tuple[float, float, float, float]) -> list[tuple[int, float, float]]:
+    """(mmsi, lon, lat) of the positions in the box (bounds included) with SOG in (0.5, 50) kn."""
+    lon_min, lat_min, lon_max, lat_max = box
+    return [(m, lon, lat) for m, lon, lat, sog in data["positions"]
+            if lon_min <= lon <= lon_max and lat_min <= lat <= lat_max and 0.5 < sog < 50.0]  # fmt: skip
+
+
 def test_dma_great_belt_density_follows_the_traffic():
     records, _ = read_ais([shared_data(DMA_SAMPLE)])
     grid, report = build_density_grid(
         records, DensityParams(GREAT_BELT, bandwidth_m=200.0, resolution_m=100.0)
     )
     assert report["kept"]["in_region"] == 713  # the data README's Great Belt figure
-    assert report["kept"]["in_speed_range"] == grid.positions == 373  # moored and drifting ones left out
+    moving = _moving_in(_decode_with_pyais(shared_data(DMA_SAMPLE)), GREAT_BELT)  # moored ones left out
+    assert report["kept"]["in_speed_range"] == grid.positions == len(moving) < 713
     assert grid.values.max() == pytest.approx(1.0) and grid.values.min() >= 0
     kept = filter_records(records, GREAT_BELT).records
     east, north = LocalFrame(grid.origin_lat, grid.origin_lon).to_local(kept.lon, kept.lat)
@@ -135,18 +168,37 @@ def test_dma_great_belt_density_follows_the_traffic():
     assert grid.values_at(east, north).mean() > 50 * grid.values.mean()
 
 
-def test_dma_danish_waters_deeper_vessels_are_a_subset():
-    records, _ = read_ais([shared_data(DMA_SAMPLE)])
-    danish = (9.0, 54.0, 13.0, 58.0)
-    shallow, _ = build_density_grid(records, DensityParams(danish, bandwidth_m=3000.0, resolution_m=1000.0))
-    deep, report = build_density_grid(
-        records, DensityParams(danish, bandwidth_m=3000.0, resolution_m=1000.0, min_draught_m=5.0)
-    )
-    # 5 minutes of data: only 99 vessels sent a type 5; the rest are excluded for D > 0 and counted
-    assert report["kept"]["unknown_draught_excluded"] == 8_938 and deep.positions == 95
-    assert shallow.positions == 9_288 and deep.values.shape == shallow.values.shape
-    deep_cells = deep.values > 0.5
-    assert np.all(shallow.values[deep_cells] > 0)  # deep vessels sailed where traffic is
+DANISH_WATERS = (9.0, 54.0, 13.0, 58.0)
+
+
+def test_dma_danish_waters_n_d_agrees_with_an_independent_decoding():
+    path = shared_data(DMA_SAMPLE)
+    data = _decode_with_pyais(path)
+    # The data README: 1,508 MMSI, 69 type-5 reports with draughts 0.2-14.0 m (here: from 57 vessels)
+    assert data["mmsis"] == 1508 and data["type5"] == 69
+    assert (min(data["draught"].values()), max(data["draught"].values())) == (0.2, 14.0)
+    moving = _moving_in(data, DANISH_WATERS)
+    unknown = [p for p in moving if p[0] not in data["draught"]]
+    deep = [p for p in moving if data["draught"].get(p[0], 0.0) >= 5.0]
+
+    records, _ = read_ais([path])
+    params = DensityParams(DANISH_WATERS, bandwidth_m=3000.0, resolution_m=1000.0)
+    everyone, _ = build_density_grid(records, params)
+    deeper, report = build_density_grid(records, DensityParams(**{**params.as_dict(), "min_draught_m": 5.0}))
+    assert everyone.positions == len(moving)
+    assert report["kept"]["unknown_draught_excluded"] == len(unknown)
+    assert deeper.positions == len(deep) and 0 < len(deep) < len(moving) - len(unknown)
+    # F for D = 5 m is the deep vessels' experience alone: high on their tracks, nil where only the
+    # others sailed (beyond the kernel's 4.5-bandwidth reach from every deep position).
+    frame = LocalFrame(deeper.origin_lat, deeper.origin_lon)
+    deep_east, deep_north = frame.to_local([p[1] for p in deep], [p[2] for p in deep])
+    east, north = frame.to_local([p[1] for p in moving], [p[2] for p in moving])
+    reach = np.hypot(east[:, None] - deep_east[None], north[:, None] - deep_north[None]).min(axis=1)
+    beyond = reach > 4.5 * 3000.0 + 2000.0  # plus two cells of binning and interpolation
+    assert beyond.sum() > len(moving) / 2
+    assert deeper.values_at(east[beyond], north[beyond]).max() < 1e-4  # exp(-4.5^2 / 2) = 4e-5
+    assert everyone.values_at(east[beyond], north[beyond]).max() > 0.5  # where the others did sail
+    assert np.median(deeper.values_at(deep_east, deep_north)) > 0.1
 
 
 def test_no_positions_and_bad_parameters_are_input_errors():
