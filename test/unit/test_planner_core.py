@@ -2,9 +2,12 @@
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import pytest
 from planner_fixtures import assert_verified, channel_area, lane_density, own_ship, params, problem, target
+from scipy.integrate import quad
 
 from garrt_planner.planning.planner import Status, plan
 from garrt_planner.search.exact_shortest_path import shortest_path
@@ -57,13 +60,27 @@ def test_density_pulls_the_path_into_the_lane():
     assert cost.path_cost(weighted.points) < cost.path_cost(shortest.points)
 
 
-def test_cost_is_additive_over_edges_and_bounded_by_w2_times_length():
+def test_cost_is_w1_times_the_integral_of_one_minus_f_plus_w2_times_the_length():
+    """Against the integral of the lane's own formula, F = exp(-(e - lane)^2 / (2 sigma^2)), by quad."""
     area = channel_area(island=False)
-    cost = PathCost(2.0, 0.5, lane_density(area, 1000.0))
-    pts = np.array([[100.0, 100.0], [900.0, 3000.0], [1500.0, 8000.0]])
-    assert cost.path_cost(pts) == pytest.approx(cost.path_cost(pts[:2]) + cost.path_cost(pts[1:]))
-    length = np.linalg.norm(np.diff(pts, axis=0), axis=1).sum()
-    assert 0.5 * length <= cost.path_cost(pts) <= 2.5 * length
+    lane, sigma, w1, w2 = 1000.0, 150.0, 2.0, 0.5
+    cost = PathCost(w1, w2, lane_density(area, lane, sigma))
+    pts = np.array(
+        [[100.0, 100.0], [900.0, 3000.0], [1500.0, 8000.0], [1000.0, 11000.0]]
+    )  # across, into the lane
+
+    def leg(a: np.ndarray, b: np.ndarray) -> float:
+        length = float(np.hypot(*(b - a)))
+
+        def discomfort(s: float) -> float:
+            return 1.0 - math.exp(-0.5 * ((a[0] + s * (b[0] - a[0]) - lane) / sigma) ** 2)
+
+        return w1 * length * quad(discomfort, 0.0, 1.0, limit=200)[0] + w2 * length
+
+    expected = sum(leg(a, b) for a, b in zip(pts[:-1], pts[1:], strict=True))
+    # the grid samples the lane every 25 m and interpolates bilinearly: F within 0.4 % of its formula
+    assert cost.path_cost(pts) == pytest.approx(expected, rel=2e-3)
+    assert cost.path_cost(pts) < (w1 + w2) * np.linalg.norm(np.diff(pts, axis=0), axis=1).sum() - 500.0
     with pytest.raises(ValueError, match="w1"):
         PathCost(float("nan"), 1.0)
 

@@ -3,13 +3,19 @@
 from __future__ import annotations
 
 import json
+import math
 from pathlib import Path
 
+import numpy as np
 import pytest
 import yaml
+from pyproj import Transformer
+from scipy.interpolate import RegularGridInterpolator
 
 from data_paths import REPO, shared_data
+from garrt_ais_sim.traffic_scenario import TrafficScenario, targets_from_scenario
 from garrt_enc.errors import InputError
+from garrt_enc.local_frame import LocalFrame
 from garrt_planner.cli import main
 from garrt_planner.planning.scenario import load_scenario
 
@@ -116,32 +122,80 @@ def test_plan_refuses_to_overwrite_the_scenario_and_reports_bad_positions(tmp_pa
     assert json.loads(out.read_text())["status"] == "GOAL_NOT_NAVIGABLE"
 
 
-def test_plan_with_a_density_from_simulated_traffic(tmp_path):
-    chart = str(shared_data("enc/US4MD81M/US4MD81M.000"))
-    traffic = tmp_path / "traffic.nmea"
-    assert main(["traffic", chart, "--geofilter", "-76.50", "38.66", "-76.38", "38.84", "--vessels", "30",
-                 "--out", str(traffic)]) == 0  # fmt: skip
-    data = _scenario_dict()
-    data["density"] = {"ais": ["traffic.nmea"], "bandwidth_m": 200, "resolution_m": 50}
-    scenario = _write(tmp_path, data)
-    out = tmp_path / "plan.json"
-    assert (
-        main(["plan", str(scenario), "--out", str(out), "--plot", str(tmp_path / "p.png"), "--plot-shortest"])
-        == 0
+def _mean_f_along(plan: dict, grid_file: Path) -> tuple[float, float]:
+    """(mean F, length) along a PLAN.json path, from the grid file read with numpy and scipy and the
+    waypoints put in the grid's frame by pyproj: F bilinear between cell centres, 0 outside them."""
+    npz = np.load(grid_file)
+    lookup = RegularGridInterpolator(
+        (npz["north"], npz["east"]), npz["density"], bounds_error=False, fill_value=0.0
     )
-    doc = json.loads(out.read_text())
-    assert "w1 has no effect" not in doc["message"]
-    assert doc["cost"] > doc["length_m"]  # the density term counts (w1 = w2 = 1)
-    assert main(["verify", str(scenario), str(out)]) == 0
+    frame = (f"+proj=aeqd +lat_0={float(npz['origin_lat'])} +lon_0={float(npz['origin_lon'])} "
+             "+x_0=0 +y_0=0 +datum=WGS84 +units=m")  # fmt: skip
+    to_local = Transformer.from_crs("EPSG:4326", frame, always_xy=True)
+    east, north = to_local.transform(
+        [w["lon"] for w in plan["waypoints"]], [w["lat"] for w in plan["waypoints"]]
+    )
+    vertices = np.column_stack([east, north])
+    legs = np.linalg.norm(np.diff(vertices, axis=0), axis=1)
+    samples = np.vstack([a + np.linspace(0.0, 1.0, max(2, int(leg / 5.0)), endpoint=False)[:, None] * (b - a)
+                         for a, b, leg in zip(vertices[:-1], vertices[1:], legs, strict=True)])  # fmt: skip
+    return float(lookup(samples[:, ::-1]).mean()), float(legs.sum())
+
+
+def test_a_density_draws_the_plan_into_the_sailed_water(tmp_path):
+    chart = str(shared_data("enc/US4MD81M/US4MD81M.000"))
+    box = ["-76.50", "38.66", "-76.38", "38.84"]
+    traffic, grid = tmp_path / "traffic.nmea", tmp_path / "grid.npz"
+    assert main(["traffic", chart, "--geofilter", *box, "--vessels", "30", "--out", str(traffic)]) == 0
+    assert main(["density", str(traffic), "--bbox", *box, "--min-draught", "9.5", "--bandwidth", "200",
+                 "--resolution", "50", "--out", str(grid)]) == 0  # fmt: skip
+    data = _scenario_dict()
+    data["density"] = {"grid": "grid.npz"}
+    w2 = 0.2  # a detour of 1 m pays for itself through water 0.2 more sailed
+    data["planner"].update(w2=w2, step_m=600, max_iterations=3000, time_budget_s=120.0)  # the cap decides
+    scenario = _write(tmp_path, data)
+    plans = {}
+    for w1 in ("1", "0"):
+        out = tmp_path / f"plan_w1_{w1}.json"
+        assert main(["plan", str(scenario), "--out", str(out), "--w1", w1]) == 0
+        assert main(["verify", str(scenario), str(out)]) == 0
+        plans[w1] = json.loads(out.read_text())
+    assert "w1 has no effect" not in plans["1"]["message"]
+    (f_weighted, l_weighted), (f_shortest, l_shortest) = (_mean_f_along(plans[w], grid) for w in ("1", "0"))
+    # With w1 = 1 the cost is L (1 + w2 - mean F): the weighted plan is no dearer than the shortest
+    # one by that measure, and it sails water with a mean F higher by a tenth of the maximum.
+    assert l_weighted * (1.0 + w2 - f_weighted) <= l_shortest * (1.0 + w2 - f_shortest)
+    assert f_weighted > f_shortest + 0.1, (f_weighted, f_shortest)
 
 
 def test_targets_may_sail_a_route(tmp_path):
+    """A target's route in the scenario is what the simulated bridge's traffic sails: through its
+    waypoints in order, then on along its last leg."""
     text = (REPO / "config" / "synthetic_head_on.yaml").read_text()
     route = "\n    route: [{lat: 55.50, lon: 10.51}, {lat: 55.49, lon: 10.47}]"
     with_route = tmp_path / "route.yaml"
     with_route.write_text(text.replace("length_m: 100}", "length_m: 100,\n" + route.strip() + "}", 1))
     scenario = load_scenario(with_route)
     assert scenario.targets[0].route == ((55.50, 10.51), (55.49, 10.47))
+    frame = LocalFrame(55.5, 10.5)
+    raw = yaml.safe_load(with_route.read_text())["targets"]  # what traffic_node reads
+    traffic = TrafficScenario(targets_from_scenario(raw, frame), frame)
+    track = []
+    for _ in range(1500):
+        traffic.step(1.0)
+        (state,) = traffic.states()
+        track.append((state.east, state.north, state.course))
+    track = np.array(track)
+    to_local = Transformer.from_crs("EPSG:4326", "+proj=aeqd +lat_0=55.5 +lon_0=10.5 +datum=WGS84 +units=m",
+                                    always_xy=True)  # fmt: skip
+    waypoints = np.column_stack(to_local.transform([10.51, 10.47], [55.50, 55.49]))
+    distance = np.hypot(track[:, None, 0] - waypoints[None, :, 0], track[:, None, 1] - waypoints[None, :, 1])
+    # Within its turning radius (2.5 L = 250 m) of each waypoint, the first one first; a target that
+    # kept its course (west along 55.5038 N) would pass 1.6 km north of the second.
+    assert distance.min(axis=0).max() < 250.0
+    assert distance[:, 0].argmin() < distance[:, 1].argmin()
+    last_leg = math.atan2(*(waypoints[1] - waypoints[0]))
+    assert abs(math.remainder(track[-1, 2] - last_leg, 2.0 * math.pi)) < math.radians(2.0)
     bad = tmp_path / "bad.yaml"
     bad.write_text(with_route.read_text().replace("{lat: 55.49, lon: 10.47}", "{lat: 95.0, lon: 10.47}"))
     with pytest.raises(InputError, match=r"route\[1\]"):
