@@ -22,6 +22,7 @@ sys.path.insert(0, str(REPO / "bench"))
 
 import fig2_chart  # noqa: E402
 import fig3_densities  # noqa: E402
+import fig3_real_ais  # noqa: E402
 import fig4_encounters  # noqa: E402
 import fig5_sampling  # noqa: E402
 import fig6_planner  # noqa: E402
@@ -37,6 +38,7 @@ from results_markdown import write_results  # noqa: E402
 FIGURE_SCRIPTS = {
     "fig2_chart": fig2_chart,
     "fig3_densities": fig3_densities,
+    "fig3_real_ais": fig3_real_ais,
     "fig4_encounters": fig4_encounters,
     "fig5_sampling": fig5_sampling,
     "fig6_planner": fig6_planner,

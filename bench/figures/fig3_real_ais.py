@@ -105,6 +105,10 @@ def plot_real_beside_generated(path: Path, chart, grid, frame: LocalFrame, real,
     return path
 
 
+def _mean_f(grid, frame: LocalFrame, records) -> float:
+    return float(grid.values_at(*frame.to_local(records.lon, records.lat)).mean())
+
+
 def make(out_dir: Path = FIGURES_DIR) -> dict:
     out_dir.mkdir(parents=True, exist_ok=True)
     progress("Fig. 3: real MarineCadastre AIS over the chart, beside the generated traffic")
@@ -140,6 +144,9 @@ def make(out_dir: Path = FIGURES_DIR) -> dict:
         "n_d_rows": len(deep),
         "n_d_vessels": {str(m): float(deep.draught[deep.mmsi == m][0]) for m in np.unique(deep.mmsi)},
         "generated_n_d_positions": grid.positions,
+        # F of the generated traffic where the real vessels sailed: N_D, and every moving one
+        "generated_f_at_real_n_d": _mean_f(grid, frame, deep),
+        "generated_f_at_real_moving": _mean_f(grid, frame, moving),
         "read_summary": {k: summary.as_dict()[k] for k in ("positions", "static_reports", "vessels")},
     }
 

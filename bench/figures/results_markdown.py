@@ -134,6 +134,31 @@ def density_section(fig: dict) -> str:
     return text
 
 
+def real_ais_section(fig: dict) -> str:
+    text = "### Real AIS on the chart's own waters\n\n"
+    if _missing(fig):
+        return text + _missing(fig) + "\n"
+    counts = fig["readme_counts"]
+    vessels = ", ".join(f"MMSI {mmsi} ({draught:g} m)" for mmsi, draught in fig["n_d_vessels"].items())
+    text += (
+        _image(fig["figures"][0], "Generated traffic beside real MarineCadastre AIS over US4MD81M") + "\n\n"
+    )
+    text += (
+        f"`{fig['file']}` (25 minutes of the MarineCadastre national file of 2022-01-03, cut to the cell's box "
+        f"{[round(v, 4) for v in fig['region_deg']]}), read by the AIS readers: {counts['rows']} rows of "
+        f"{counts['mmsi']} MMSI, a draught in {counts['draught_rows']} rows of {counts['draught_vessels']} "
+        f"vessels, {counts['inside_m_covr']} rows inside the cell's M_COVR coverage: the data README's counts "
+        f"(checked when the figure is made). With SOG in V = (0.5, 50) kn {fig['moving_rows']} rows of "
+        f"{fig['moving_vessels']} vessels remain, most vessels being moored; N_D for the scenarios' own draught "
+        f"D = {fig['own_draught_m']:g} m holds {fig['n_d_rows']} rows of {vessels} ({fig['unknown_draught_excluded']} "
+        f"moving rows of unknown draught left out). The generated traffic's N_D on the same box holds "
+        f"{fig['generated_n_d_positions']:,} positions; its F averages {fig['generated_f_at_real_n_d']:.2f} at the "
+        f"real N_D positions and {fig['generated_f_at_real_moving']:.2f} at all real moving ones. Too thin for a "
+        "density of its own, the extract shows the readers and the N_D filter on the chart's waters.\n"
+    )
+    return text
+
+
 def _plan_row(name: str, label: str, plan: dict) -> list:
     return [name, label, plan["status"], f"{plan['length_m'] / 1000:.2f}", f"{plan['cost']:.0f}",
             _s(plan["mean_F_along_path"], 3), f"{plan['iterations']:,}", f"{plan['planning_time_s']:.1f}",
@@ -420,6 +445,7 @@ def write_results(path: Path, report: dict, bench: dict) -> None:
         header(report, bench),
         chart_section(figures["fig2_chart"], bench.get("chart")),
         density_section(figures["fig3_densities"]),
+        real_ais_section(figures["fig3_real_ais"]),
         encounter_section(figures["fig4_encounters"]),
         sampling_section(figures["fig5_sampling"]),
         table1_section(figures["fig5_sampling"]),
