@@ -133,7 +133,7 @@ def test_injected_jumps_are_held_confirmed_and_replace_only_a_silent_track(repla
         (1193046, False),  # a common factory default: seven digits
         (2190074, False),  # coast station 00MIDXXXX (leading zeros: seven digits as a number)
         (21900001, False),  # group station 0MIDXXXXX
-        (1_000_000_000, False),  # ten digits
+        (1_000_000_000, False),  # ten digits (refused by the tracks: it would alias a second vessel's key)
         (992191234, False),  # aid to navigation 99MIDXXXX
         (123456789, False),  # leading 1 other than 111: not assigned
         (912345678, False),  # leading 9 other than 970/972/974/98/99: not assigned
@@ -155,6 +155,9 @@ def test_a_flagged_mmsi_is_tracked_counted_and_listed():
     )
     tracks.drop_stale(100.0)
     assert tracks.flagged == {} and tracks.diagnostics()["flagged_mmsis"] == ""
+    ten_digits = Vessel(0.0, 0.0, 0.0, 5.0, 100.0, DUPLICATE_KEY_STEP + 219000001)
+    assert "not an MMSI" in tracks.update(ten_digits, 101.0) and tracks.counters.refused_mmsi == 1
+    assert len(tracks) == 0
 
 
 def test_a_real_manoeuvre_after_a_silence_is_taken_at_once():

@@ -76,6 +76,7 @@ class TrackCounters:
     out_of_order: int = 0  # older than the track it fits: changes nothing
     refused_non_finite: int = 0
     refused_speed: int = 0
+    refused_mmsi: int = 0  # more than nine digits: no MMSI, and it would alias a second vessel's key
     flagged_mmsi: int = 0  # reports from MMSIs that cannot be a vessel's (still tracked)
     confirmed_replaced: int = 0  # candidates that replaced their MMSI's silent track
     confirmed_joined: int = 0  # candidates that joined as another vessel with the same MMSI
@@ -135,12 +136,14 @@ class TargetTracks:
         if not 0.0 <= vessel.speed <= self.params.max_speed_m_s:
             self.counters.refused_speed += 1
             return f"target {vessel.mmsi}: speed {vessel.speed:.1f} m/s out of range"
+        if not 0 <= vessel.mmsi < DUPLICATE_KEY_STEP:  # a garbled identity; it would alias a track key
+            self.counters.refused_mmsi += 1
+            return f"target {vessel.mmsi}: not an MMSI (more than nine digits)"
         return None
 
     def _keys_of(self, mmsi: int) -> list[int]:
         """The keys of the MMSI's tracks, its own first."""
-        return [mmsi + k * DUPLICATE_KEY_STEP for k in range(MAX_TRACKS_PER_MMSI)
-                if mmsi + k * DUPLICATE_KEY_STEP in self._tracks]  # fmt: skip
+        return [key for key in _slots(mmsi) if key in self._tracks]
 
     def _jump_m(self, track: Track, vessel: Vessel, time_s: float) -> float:
         """How far the report lies from the track's dead-reckoned position at its time."""
@@ -175,8 +178,7 @@ class TargetTracks:
         mmsi = candidate.track.vessel.mmsi
         keys = self._keys_of(mmsi)
         silent = [k for k in keys if self._tracks[k].time_s < candidate.since_s]
-        free = [mmsi + k * DUPLICATE_KEY_STEP for k in range(MAX_TRACKS_PER_MMSI)
-                if mmsi + k * DUPLICATE_KEY_STEP not in self._tracks]  # fmt: skip
+        free = [key for key in _slots(mmsi) if key not in self._tracks]
         if silent or not free:  # the vessel moved on (or every slot is taken): replace the stalest track
             key = min(silent or keys, key=lambda k: self._tracks[k].time_s)
             self.counters.confirmed_replaced += 1
@@ -222,6 +224,11 @@ class TargetTracks:
 
     def __len__(self) -> int:
         return len(self._tracks)
+
+
+def _slots(mmsi: int) -> list[int]:
+    """Every key a vessel sending `mmsi` may be tracked under, the MMSI itself first."""
+    return [mmsi + k * DUPLICATE_KEY_STEP for k in range(MAX_TRACKS_PER_MMSI)]
 
 
 def _keyed(vessel: Vessel, key: int, length: float | None = None) -> Vessel:
