@@ -10,14 +10,20 @@ import numpy as np
 import pytest
 import shapely
 from encounter_geometries import GEOMETRIES
+from planner_fixtures import polyline_rows
 
 from garrt_planner.encounter.colregs import ColregsParameters, Encounter
 from garrt_planner.encounter.kinematics import OwnShip, Vessel
 from garrt_planner.planning import verify
-from garrt_planner.planning.verify import encounter_by_the_rules, verify_points
+from garrt_planner.planning.verify import encounter_by_the_rules, verify_waypoints
 
 EVERY_RANGE = ColregsParameters(dcpa_max_m=math.inf, tcpa_max_s=math.inf)  # classes alone, any distance
 WATER = shapely.box(-10000.0, -10000.0, 10000.0, 10000.0)
+
+
+def verify_points(points, own, goal, water, targets, status, rules=None) -> list:
+    """The verifier's violations of an (east, north) polyline sailed by an own ship that turns on the spot."""
+    return verify_waypoints(polyline_rows(points), 0.0, own, goal, water, targets, status, rules).violations
 
 
 @pytest.mark.parametrize("geometry", GEOMETRIES, ids=[g.name for g in GEOMETRIES])
@@ -36,7 +42,7 @@ def test_the_verifier_uses_the_risk_thresholds_it_is_given():
 
 
 def test_a_status_that_the_rules_do_not_give_is_a_violation():
-    own = OwnShip(0.0, 0.0, 0.0, 6.0, 180.0, 0, 9.0, 300.0)
+    own = OwnShip(0.0, 0.0, 0.0, 6.0, 180.0, 0, 9.0, 0.0)
     straight = np.array([[0.0, 0.0], [0.0, 9000.0]])
     head_on = Vessel(300.0, 5000.0, math.pi, 4.0, 150.0, 7)
     messages = [str(v) for v in verify_points(straight, own, (0.0, 9000.0), WATER, [head_on], "STAND_ON")]
@@ -50,7 +56,7 @@ def test_a_status_that_the_rules_do_not_give_is_a_violation():
 def test_crossing_ahead_of_a_give_way_target_is_judged_by_the_named_limit():
     """Own ship north at 10 m/s from the origin; a target from starboard heading west at 4 m/s crosses
     x = 0 at t = 400 s. A detour west makes the own ship cross the target's track (north = 3000) ahead of it."""
-    own = OwnShip(0.0, 0.0, 0.0, 10.0, 180.0, 0, 9.0, 100.0)
+    own = OwnShip(0.0, 0.0, 0.0, 10.0, 180.0, 0, 9.0, 0.0)
     target = Vessel(1600.0, 3000.0, 1.5 * math.pi, 4.0, 60.0, 5)
     assert encounter_by_the_rules(own, target, ColregsParameters()) == Encounter.CROSSING_GIVE_WAY
 
@@ -65,7 +71,7 @@ def test_crossing_ahead_of_a_give_way_target_is_judged_by_the_named_limit():
     east = -400.0
     t = (math.hypot(east, 1500.0) + 1500.0) / 10.0
     ahead = 1600.0 - 4.0 * t - east
-    assert 0.0 < ahead  # a crossing ahead of the target, ~835 m
+    assert 0.0 < ahead  # a crossing about 780 m ahead of the target
     assert crossing_violations(east, limit=ahead + 50.0)  # within the limit: forbidden
     assert not crossing_violations(east, limit=ahead - 50.0)  # beyond it: no close-quarters crossing
 
@@ -80,6 +86,8 @@ def test_the_verifier_shares_only_rule_definitions_with_the_planner():
         "garrt_planner.encounter.kinematics": {"OwnShip", "Vessel"},  # plain records of position and motion
         "garrt_planner.encounter.target_domain": {"DOMAIN_LENGTH_FACTOR", "DOMAIN_WIDTH_FACTOR"},
         "garrt_planner.planning.scenario": {"GeoVessel", "Scenario", "load_area"},  # raw YAML; the raw chart
+        # how far the ship may stray from its track: the allowance the simulated ship is held to
+        "garrt_planner.search.motion_validator": {"default_cross_track_allowance"},
     }
     tree = ast.parse(Path(verify.__file__).read_text())
     imported = {}
