@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import numpy as np
+import pytest
 from pyproj import Transformer
 
 from garrt_enc.local_frame import LocalFrame
@@ -53,3 +54,16 @@ def test_a_grid_in_another_frame_gives_the_same_f_at_the_same_place():
 def test_the_same_origin_leaves_the_grid_as_it_is():
     grid = _plane_grid()
     assert in_frame(grid, LocalFrame(*GRID_ORIGIN)) is grid
+
+
+def test_a_grid_that_is_not_on_the_globe_or_across_it_is_refused():
+    with pytest.raises(ValueError, match="geodetic position"):
+        DensityGrid(float("nan"), 10.5, 0.0, 0.0, 50.0, np.ones((3, 3)), 150.0, 150.0, 9.0, 5)
+    with pytest.raises(ValueError, match="geodetic position"):
+        DensityGrid(95.0, 10.5, 0.0, 0.0, 50.0, np.ones((3, 3)), 150.0, 150.0, 9.0, 5)
+    # around the chart's antipode a small grid would need a lattice around the whole Earth
+    antipode = DensityGrid(-55.5, -169.5, -500.0, -500.0, 50.0, np.ones((21, 21)), 150.0, 150.0, 9.0, 5)
+    with pytest.raises(ValueError, match="too far from the chart"):
+        in_frame(antipode, LocalFrame(*GRID_ORIGIN))
+    far_but_fine = DensityGrid(0.0, 0.0, -500.0, -500.0, 50.0, np.ones((21, 21)), 150.0, 150.0, 9.0, 5)
+    assert in_frame(far_but_fine, LocalFrame(*GRID_ORIGIN)).values.max() > 0.99  # 6,000 km away

@@ -22,6 +22,10 @@ from garrt_enc.local_frame import LocalFrame
 from garrt_planner.density.grid import DensityGrid
 
 SAME_ORIGIN_M = 0.01
+# A grid's footprint in another frame is its own size turned and, far from that frame's origin,
+# stretched: a bounding lattice of more than this many times the grid's cells means the grid lies
+# across the far side of the Earth from the chart, where no azimuthal-equidistant frame holds it.
+MAX_LATTICE_GROWTH = 8
 # The frame-to-frame map is smooth (its second derivative is about distance / R_earth^2), so it is
 # computed exactly every EXACT_EVERY_CELLS cells and interpolated bilinearly between: micrometres off.
 EXACT_EVERY_CELLS = 16
@@ -29,7 +33,8 @@ EXACT_EVERY_CELLS = 16
 
 def in_frame(grid: DensityGrid, frame: LocalFrame) -> DensityGrid:
     """`grid` resampled onto a lattice in `frame` covering its whole footprint (the grid itself when
-    both share the origin). Cells outside the original grid are 0, as its lookups are there."""
+    both share the origin). Cells outside the original grid are 0, as its lookups are there.
+    Raises ValueError for a grid that lies too far from `frame`'s origin to be held in it."""
     east, north = frame.to_local(grid.origin_lon, grid.origin_lat)
     if abs(float(east)) < SAME_ORIGIN_M and abs(float(north)) < SAME_ORIGIN_M:
         return grid
@@ -42,6 +47,11 @@ def in_frame(grid: DensityGrid, frame: LocalFrame) -> DensityGrid:
     )
     rows = math.ceil((footprint_north.max() - north0) / res) + 1
     cols = math.ceil((footprint_east.max() - east0) / res) + 1
+    if rows * cols > MAX_LATTICE_GROWTH * grid.rows * grid.cols + 1024:
+        raise ValueError(
+            f"a density grid around {grid.origin_lat:.4f}, {grid.origin_lon:.4f} spans {rows} x {cols} cells in "
+            f"the frame around {frame.origin_lat:.4f}, {frame.origin_lon:.4f}: it lies too far from the chart"
+        )
     source_east, source_north = _lattice_in_source(frame, source, east0, north0, res, rows, cols)
     return dataclasses.replace(
         grid,

@@ -52,6 +52,9 @@ class DensityGrid:
             )
         if not (self.resolution_m > 0 and math.isfinite(self.resolution_m)):
             raise ValueError(f"resolution_m must be positive, got {self.resolution_m}")
+        lat, lon = self.origin_lat, self.origin_lon
+        if not (math.isfinite(lat) and math.isfinite(lon) and -90.0 < lat < 90.0 and -180.0 <= lon <= 180.0):
+            raise ValueError(f"the grid's origin must be a geodetic position, got lat {lat}, lon {lon}")
 
     @property
     def rows(self) -> int:
@@ -226,7 +229,10 @@ class DensityGrid:
                 f"{path}: density {values.shape} does not match north/east {len(north)}x{len(east)}"
             )
         scalars["positions"] = int(scalars["positions"])
-        return cls(values=values, metadata=metadata, **scalars)
+        try:
+            return cls(values=values, metadata=metadata, **scalars)
+        except ValueError as error:
+            raise InputError(f"{path}: {error}") from error
 
 
 # ---- cache -------------------------------------------------------------------------------------
