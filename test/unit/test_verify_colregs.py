@@ -85,7 +85,12 @@ def test_the_verifier_shares_only_rule_definitions_with_the_planner():
         "garrt_planner.encounter.colregs": {"ColregsParameters", "Encounter", "GIVE_WAY"},
         "garrt_planner.encounter.kinematics": {"OwnShip", "Vessel"},  # plain records of position and motion
         "garrt_planner.encounter.target_domain": {"DOMAIN_LENGTH_FACTOR", "DOMAIN_WIDTH_FACTOR"},
-        "garrt_planner.planning.scenario": {"GeoVessel", "Scenario", "load_area"},  # raw YAML; the raw chart
+        "garrt_planner.planning.scenario": {
+            "GeoVessel",
+            "Scenario",
+            "load_area",
+            "load_chart",
+        },  # raw YAML and chart
         # how far the ship may stray from its track: the allowance the simulated ship is held to
         "garrt_planner.search.motion_validator": {"default_cross_track_allowance"},
     }

@@ -1,10 +1,16 @@
-"""What `garrt sim` starts: the node suite's parameters for one scenario (ROS-free).
+"""What `garrt sim` and launch/sim.launch.py start: the node suite's parameters for one scenario
+(ROS-free; the launch description turns them into nodes).
 
 One map frame for every node: the origin of a ready density grid when the scenario names one (the
 grid fixes it), otherwise the midpoint of the own ship's start and the goal. The planner and the
 traffic run on the simulated clock (use_sim_time) that own_ship_node publishes at `rate` simulated
 seconds per wall second from `start_s` (the chart and density nodes publish once, on wall time); traffic_node's scenario time 0 is `start_s` too, so the own ship and the
-targets start together whatever the processes' start-up order.
+targets start together whatever the processes' start-up order. The managed nodes (MANAGED_NODES)
+are brought up by the lifecycle manager, which configures them all before it activates any; the
+traffic and the own ship take their map frame from the first navigable area (published on
+activation), and the simulated clock starts only then.
+A synthetic chart without a density section gets its historical AIS traffic generated
+(garrt_ais_sim.historical_traffic) into the output directory, for the density term.
 """
 
 from __future__ import annotations
@@ -12,17 +18,35 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from garrt_ais_sim.ais_records import KNOT_M_S
 from garrt_ais_sim.own_ship_simulation import LOOKAHEAD_LENGTHS
 from garrt_enc.errors import InputError
 from garrt_enc.local_frame import LocalFrame
-from garrt_planner.planning.scenario import DENSITY_PAD_BANDWIDTHS, Scenario, density_origin
+from garrt_planner.encounter.kinematics import default_yaw_time_constant
+from garrt_planner.planning.scenario import (
+    DENSITY_DEFAULTS,
+    DENSITY_PAD_BANDWIDTHS,
+    GeoVessel,
+    Scenario,
+    chart_paths,
+    density_origin,
+)
 
-# The goal counts as reached within this many own-ship lengths (and the route's waypoints use it
-# as their acceptance radius): about the advance of a turn of a ship at its minimum turning radius.
+if TYPE_CHECKING:
+    from garrt_enc.chart_reader import ChartData
+
+# The lifecycle nodes of the suite, in bring-up order, and the node that brings them up.
+MANAGED_NODES = ("enc_map_node", "density_node")
+LIFECYCLE_MANAGER = "lifecycle_manager"
+HISTORY_FILE = "historical_ais.nmea"  # generated historical AIS of a synthetic chart, in the output directory
+DENSITY_CACHE = "density_cache"  # density_node's grid cache, in the output directory
+
+# The goal counts as reached within this many own-ship lengths:
+# about the advance of a turn of a ship at its minimum turning radius.
 ARRIVAL_RADIUS_LENGTHS = 2.0
 MIN_ARRIVAL_RADIUS_M = 150.0
 # Without --duration: the nominal route's sailing time times this margin, plus a fixed allowance.
@@ -32,9 +56,15 @@ DURATION_ALLOWANCE_S = 300.0
 
 @dataclass(frozen=True)
 class NodeLaunch:
+    """One node of the suite; its node name is its executable's."""
+
     package: str
     executable: str
     parameters: dict[str, Any]
+
+    @property
+    def managed(self) -> bool:
+        return self.executable in MANAGED_NODES
 
 
 @dataclass(frozen=True)
@@ -46,8 +76,10 @@ class SimSetup:
     duration_s: float  # simulated seconds at most
     route_latlon: list[tuple[float, float]]  # the own ship's nominal route, start to goal
     arrival_radius_m: float
-    infrastructure: list[NodeLaunch]  # the chart, density and planner nodes, started first
+    infrastructure: list[NodeLaunch]  # the chart, density and planner nodes and their lifecycle manager
     simulators: list[NodeLaunch] = field(default_factory=list)  # traffic, then the own ship (the clock)
+    generated_history: Path | None = None  # historical AIS to generate for the density, when needed
+    output_dir: Path | None = None  # where the generated history and the density cache go
 
     @property
     def goal_local(self) -> np.ndarray:
@@ -81,7 +113,7 @@ def map_frame(scenario: Scenario) -> LocalFrame:
 def density_bbox(chart_bounds: tuple[float, float, float, float], scenario: Scenario) -> list[float]:
     """The density region R: the chart (or its geofilter) grown by DENSITY_PAD_BANDWIDTHS bandwidths."""
     box = list(scenario.chart.get("geofilter") or chart_bounds)
-    bandwidth_m = scenario.density["bandwidth_m"] if scenario.density else 200.0
+    bandwidth_m = (scenario.density or DENSITY_DEFAULTS)["bandwidth_m"]
     pad_lat = DENSITY_PAD_BANDWIDTHS * bandwidth_m / 111_320.0
     pad_lon = pad_lat / max(math.cos(math.radians(0.5 * (box[1] + box[3]))), 1e-6)
     return [float(v) for v in (box[0] - pad_lon, box[1] - pad_lat, box[2] + pad_lon, box[3] + pad_lat)]
@@ -120,10 +152,10 @@ def density_parameters(
     else:
         grid["ais_paths"] = [str(p) for p in (density_ais or density["ais"])]
         grid["bbox"] = density_bbox(chart_bounds, scenario)
-        grid["bandwidth_m"] = float(density.get("bandwidth_m", 200.0))
-        grid["resolution_m"] = float(density.get("resolution_m", 50.0))
-        if "sog_kn" in density:
-            grid["sog_min_kn"], grid["sog_max_kn"] = (float(v) for v in density["sog_kn"])
+        settings = {**DENSITY_DEFAULTS, **density}
+        grid["bandwidth_m"] = float(settings["bandwidth_m"])
+        grid["resolution_m"] = float(settings["resolution_m"])
+        grid["sog_min_kn"], grid["sog_max_kn"] = (float(v) for v in settings["sog_kn"])
     if cache_dir is not None:
         grid["cache_dir"] = str(cache_dir)
     return grid
@@ -146,6 +178,13 @@ def planner_parameters(scenario: Scenario) -> dict[str, Any]:
     }
 
 
+def yaw_time_constant(own: GeoVessel) -> float:
+    """The own ship's Nomoto T: the scenario's, or the planner's default for its length and speed."""
+    if own.yaw_time_constant_s is not None:
+        return own.yaw_time_constant_s
+    return default_yaw_time_constant(own.length_m, own.speed_kn * KNOT_M_S)
+
+
 def own_ship_parameters(scenario: Scenario, route: list[tuple[float, float]]) -> dict[str, Any]:
     """own_ship_node's parameters: the ship model, its controller and the route it sails back to."""
     own = scenario.own_ship
@@ -158,10 +197,16 @@ def own_ship_parameters(scenario: Scenario, route: list[tuple[float, float]]) ->
         "draught_m": own.draught_m,
         "turning_radius_m": own.turning_radius_m,
         "beam_m": float(own.beam_m) if own.beam_m is not None else math.nan,
-        "nomoto_time_constant_s": own.yaw_time_constant_s,
+        "nomoto_time_constant_s": yaw_time_constant(own),
         "lookahead_m": LOOKAHEAD_LENGTHS * own.length_m,
         "nominal_route_latlon": [float(v) for point in route for v in point],
     }
+
+
+def lifecycle_manager(nodes: list[NodeLaunch]) -> NodeLaunch:
+    """The lifecycle manager of the managed ones among `nodes`, bringing them up at start."""
+    names = [node.executable for node in nodes if node.managed]
+    return NodeLaunch("garrt_planner", LIFECYCLE_MANAGER, {"node_names": names, "autostart": True})
 
 
 def _duration_s(scenario: Scenario, frame: LocalFrame, duration_s: float | None) -> float:
@@ -184,6 +229,8 @@ def make_setup(
     density_ais: list[Path] | None = None,
     duration_s: float | None = None,
     cache_dir: Path | None = None,
+    generated_history: Path | None = None,
+    output_dir: Path | None = None,
 ) -> SimSetup:
     """The node suite for a scenario. `density_ais`: AIS files for the density (overrides the scenario's)."""
     if not (math.isfinite(rate) and rate > 0):
@@ -201,18 +248,81 @@ def make_setup(
     if grid is not None:
         nodes.append(NodeLaunch("garrt_planner", "density_node", {**origin, **grid}))
     nodes.append(NodeLaunch("garrt_planner", "planner_node", {**sim_time, **planner_parameters(scenario)}))
+    nodes.append(lifecycle_manager(nodes))
     # traffic_node reads the raw target list of the file, routes included
+    # The simulators get no origin: they wait for the navigable area and take its frame (the same).
     traffic = {
         **sim_time,
-        **origin,
         "scenario_path": str(scenario.path.resolve()),
         "start_time_s": start_s,
         "seed": 1,
     }
     clock = {"publish_clock": True, "clock_rate": rate, "clock_start_s": start_s}
-    own_ship = {**origin, **own_ship_parameters(scenario, route), **clock}
+    own_ship = {**own_ship_parameters(scenario, route), **clock}
     simulators = [
         NodeLaunch("garrt_ais_sim", "traffic_node", traffic),
         NodeLaunch("garrt_ais_sim", "own_ship_node", own_ship),
     ]
-    return SimSetup(scenario, frame, start_s, rate, duration_s, route, arrival, nodes, simulators)
+    return SimSetup(
+        scenario,
+        frame,
+        start_s,
+        rate,
+        duration_s,
+        route,
+        arrival,
+        nodes,
+        simulators,
+        generated_history,
+        output_dir,
+    )
+
+
+def sim_setup(
+    scenario: Scenario, *, rate: float, start_s: float, output_dir: Path, duration_s: float | None = None
+) -> tuple[SimSetup, ChartData]:
+    """The suite for a scenario, and its chart. Generated history and the density cache go to
+    `output_dir` (the history is only named here: `write_generated_history` writes it)."""
+    from garrt_enc.chart_reader import read_charts
+
+    chart = read_charts(chart_paths(scenario))
+    history = None
+    if scenario.density is None and scenario.chart.get("synthetic"):
+        history = (output_dir / HISTORY_FILE).resolve()
+    setup = make_setup(
+        scenario,
+        rate=rate,
+        start_s=start_s,
+        chart_bounds=chart.bounds,
+        density_ais=[history] if history else None,
+        duration_s=duration_s,
+        cache_dir=(output_dir / DENSITY_CACHE).resolve(),
+        generated_history=history,
+        output_dir=output_dir,
+    )
+    return setup, chart
+
+
+def write_generated_history(setup: SimSetup, chart: ChartData) -> None:
+    """Historical AIS traffic of the chart (all draught classes), when the setup needs it."""
+    from garrt_ais_sim.historical_traffic import TrafficParams, generate_traffic, write_nmea
+    from garrt_ais_sim.traffic_cli import DEFAULT_DRAUGHT_CLASSES_M
+    from garrt_enc.area_builder import build_navigable_area
+
+    if setup.generated_history is None:
+        return
+    areas = []
+    for draught in DEFAULT_DRAUGHT_CLASSES_M:
+        try:
+            area, _ = build_navigable_area(
+                chart,
+                draught,
+                geofilter=setup.scenario.chart.get("geofilter"),
+                simplify_m=5.0,
+                origin=setup.frame,
+            )
+        except InputError:  # no water that deep: no vessels of that class
+            continue
+        areas.append(area)
+    setup.generated_history.parent.mkdir(parents=True, exist_ok=True)
+    write_nmea(generate_traffic(areas, TrafficParams()).lines, setup.generated_history)

@@ -150,6 +150,10 @@ class SideRule:
     forbidden_from: float
     forbidden_to: float
 
+    def forbidden_band(self) -> tuple[float, float, float, float]:
+        """(target index, axis crossed, forbidden from, to) of the other body coordinate at a crossing."""
+        return (float(self.target_index), float(self.crossing_axis), self.forbidden_from, self.forbidden_to)
+
     def violated(self, a: np.ndarray, b: np.ndarray) -> np.ndarray:
         """True for each edge r(s) = A + s B (body frame, (k, 2)) crossing the line in the forbidden part."""
         k, other = self.crossing_axis, 1 - self.crossing_axis
