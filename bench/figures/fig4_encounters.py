@@ -56,7 +56,7 @@ def _summary(result, scenario, density) -> dict:
         "first_solution_cost": result.trace[0][1] if result.trace else None,
         "waypoints": len(result.waypoints),
         "mean_F_along_path": mean_density_along(result.points, density) if followable else None,
-        "violations": [str(v) for v in verify_plan(scenario, plan_json(result))],
+        "violations": [str(v) for v in verify_plan(scenario, plan_json(result)).violations],
     }
 
 
