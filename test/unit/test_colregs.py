@@ -6,10 +6,13 @@ import math
 
 import numpy as np
 import pytest
+import shapely
 from encounter_geometries import GEOMETRIES, range_rate, relative_bearing_deg
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from garrt_enc.local_frame import LocalFrame
+from garrt_enc.navigable_area import NavigableArea
 from garrt_planner.encounter.colregs import (
     Assessment,
     ColregsParameters,
@@ -18,13 +21,14 @@ from garrt_planner.encounter.colregs import (
     classify,
     side_rules,
 )
-from garrt_planner.encounter.kinematics import TargetSet, Vessel, cpa_tcpa
+from garrt_planner.encounter.kinematics import OwnShip, TargetSet, Vessel, cpa_tcpa
 from garrt_planner.encounter.target_domain import (
     domain_semi_axes,
     edges_enter_domains,
     points_in_domains,
     semi_axes_of,
 )
+from garrt_planner.search.motion_validator import MotionValidator
 
 OWN = Vessel(0.0, 0.0, 0.0, 6.0, 180.0)  # northbound at 6 m/s
 
@@ -168,3 +172,25 @@ def test_crossing_ahead_is_forbidden_only_within_the_limit():
     assert not crosses_at(at_crossing - 200.0)  # astern
     assert crosses_at(at_crossing + 200.0) and crosses_at(at_crossing + limit - 10.0)  # close ahead
     assert not crosses_at(at_crossing + limit + 10.0)  # far ahead: no close-quarters situation
+
+
+def test_the_planners_motion_check_keeps_the_crossing_limit():
+    """The same crossing as above through the planner's own (compiled) motion check: a target at the
+    origin heading east at 5 m/s, the own ship northbound at 6 m/s from 300 m south of its track."""
+    target = Vessel(0.0, 0.0, math.pi / 2.0, 5.0, 60.0, 3)
+    (rule,) = side_rules([Assessment(target, Encounter.CROSSING_GIVE_WAY, 0.0, 0.0, True)])
+    area = NavigableArea.from_geometry(
+        shapely.box(-5000.0, -5000.0, 9000.0, 5000.0), LocalFrame(55.5, 10.5), 9.0
+    )
+    own = OwnShip(0.0, -300.0, 0.0, 6.0, 100.0, 0, 9.0, 200.0)
+    validator = MotionValidator(area, own, [target], [rule])
+
+    def clear(east: float) -> bool:  # the own ship crosses the track at t = 50 s, the target at east 250
+        start = np.array([[east, -300.0]])
+        motion = validator.motion.to_points(start, np.array([0.0]), np.array([[east, 300.0]]))
+        return bool(validator.clear_of_targets(motion, np.array([0.0]))[0])
+
+    limit = ColregsParameters().crossing_ahead_limit_m
+    assert clear(250.0 - 400.0)  # astern
+    assert not clear(250.0 + 500.0) and not clear(250.0 + limit - 20.0)  # close ahead
+    assert clear(250.0 + limit + 20.0)  # beyond the limit
