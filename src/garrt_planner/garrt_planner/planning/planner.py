@@ -240,7 +240,7 @@ def _refusal(problem: PlanningProblem, validator: MotionValidator) -> tuple[Stat
 def _validator(problem: PlanningProblem, params: PlannerParameters, assessments: list[Assessment]) -> tuple[MotionValidator, np.ndarray]:  # fmt: skip
     """The problem's validator with the domain margin (none when the own ship is already within it),
     and the indices of the targets whose comfort zone the own ship is in now."""
-    own, targets, rules = problem.own_ship, list(problem.targets), side_rules(assessments)
+    own, targets, rules = problem.own_ship, list(problem.targets), side_rules(assessments, params.colregs)
     allowance = params.cross_track_allowance_m
     plain = MotionValidator(problem.area, own, targets, rules, allowance)
     start_body = plain.target_set.body_points(np.array([[own.east, own.north]]), np.zeros(1))
