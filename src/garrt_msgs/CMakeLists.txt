@@ -4,6 +4,7 @@ project(garrt_msgs)
 find_package(ament_cmake REQUIRED)
 find_package(rosidl_default_generators REQUIRED)
 find_package(std_msgs REQUIRED)
+find_package(action_msgs REQUIRED)
 
 rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/Waypoint.msg"
@@ -15,7 +16,8 @@ rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/AisReport.msg"
   "srv/GetDensityGrid.srv"
   "srv/PlanPath.srv"
-  DEPENDENCIES std_msgs
+  "action/ComputeEvasivePath.action"
+  DEPENDENCIES std_msgs action_msgs
 )
 
 ament_export_dependencies(rosidl_default_runtime)

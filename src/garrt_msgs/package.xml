@@ -3,7 +3,7 @@
 <package format="3">
   <name>garrt_msgs</name>
   <version>0.1.0</version>
-  <description>Messages and services of GARRT: navigable areas, AIS density grids, vessel states, AIS reports and planned waypoint sequences.</description>
+  <description>Messages and services of GARRT: navigable areas, AIS density grids, vessel states, AIS reports, planned waypoint sequences and the what-if planning action.</description>
   <maintainer email="garrt@example.com">GARRT developers</maintainer>
   <license>Apache-2.0</license>
 
@@ -11,6 +11,7 @@
   <buildtool_depend>rosidl_default_generators</buildtool_depend>
 
   <depend>std_msgs</depend>
+  <depend>action_msgs</depend>
 
   <exec_depend>rosidl_default_runtime</exec_depend>
 

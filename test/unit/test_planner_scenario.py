@@ -146,3 +146,27 @@ def test_targets_may_sail_a_route(tmp_path):
     bad.write_text(with_route.read_text().replace("{lat: 55.49, lon: 10.47}", "{lat: 95.0, lon: 10.47}"))
     with pytest.raises(InputError, match=r"route\[1\]"):
         load_scenario(bad)
+
+
+@pytest.mark.parametrize(("grid_draught_m", "refused"), [(6.0, True), (9.0, False), (12.0, False)])
+def test_a_grid_of_shallower_vessels_than_the_own_ship_is_refused(tmp_path, grid_draught_m, refused):
+    import numpy as np
+    import shapely
+
+    from garrt_enc.local_frame import LocalFrame
+    from garrt_enc.navigable_area import NavigableArea
+    from garrt_planner.density.grid import DensityGrid
+    from garrt_planner.planning.scenario import load_density
+
+    frame = LocalFrame(55.5, 10.5)
+    grid = DensityGrid(55.5, 10.5, 0.0, 0.0, 100.0, np.ones((3, 3)), 100.0, 100.0, grid_draught_m, 10)
+    grid.save_npz(tmp_path / "grid.npz")
+    data = yaml.safe_load((REPO / "config" / "synthetic_head_on.yaml").read_text())  # own draught 9 m
+    data["density"] = {"grid": "grid.npz"}
+    scenario = load_scenario(_write(tmp_path, data))
+    area = NavigableArea.from_geometry(shapely.box(0, 0, 100, 100), frame)
+    if refused:
+        with pytest.raises(InputError, match="vessels >= 9 m deep.*--min-draught 9"):
+            load_density(scenario, area)
+    else:
+        assert load_density(scenario, area).min_draught_m == grid_draught_m

@@ -20,12 +20,16 @@ def _raise_keyboard_interrupt(signum, frame) -> None:
 
 
 def run_node(
-    make_node: Callable[[], Node], args: list[str] | None = None, executor: Executor | None = None
+    make_node: Callable[[], Node],
+    args: list[str] | None = None,
+    executor: Executor | None = None,
+    threads: int = 2,
 ) -> int:
-    """Create the node, spin it until interrupted, then destroy it and shut rclpy down."""
+    """Create the node, spin it until interrupted, then destroy it and shut rclpy down. Without an
+    executor it spins on a MultiThreadedExecutor of `threads` threads."""
     rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.SIGINT)
     signal.signal(signal.SIGTERM, _raise_keyboard_interrupt)
-    executor = executor or MultiThreadedExecutor(num_threads=2)
+    executor = executor or MultiThreadedExecutor(num_threads=threads)
     node = None
     try:
         node = make_node()

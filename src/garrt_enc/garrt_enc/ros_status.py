@@ -24,9 +24,14 @@ class NodeStatus:
         return self._status.level
 
     def set(self, level: bytes, message: str, **values: object) -> None:
-        self._status.level = level
-        self._status.message = message
-        self._status.values = [KeyValue(key=k, value=str(v)) for k, v in values.items()]
+        # One new message, assigned at once: the timer may publish from another thread meanwhile.
+        self._status = DiagnosticStatus(
+            level=level,
+            name=self._status.name,
+            message=message,
+            hardware_id=self._status.hardware_id,
+            values=[KeyValue(key=k, value=str(v)) for k, v in values.items()],
+        )
         # rclpy refuses one call site logging at changing severities: one call per level.
         logger = self._node.get_logger()
         if level == DiagnosticStatus.OK:

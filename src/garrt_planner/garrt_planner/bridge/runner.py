@@ -34,6 +34,8 @@ from garrt_msgs.msg import DensityGrid as DensityGridMsg
 from garrt_msgs.msg import NavigableArea, VesselState, VesselStateArray, WaypointSequence
 from garrt_planner.bridge.record import PlanRecord, SimRecord
 from garrt_planner.bridge.suite_setup import NodeLaunch, SimSetup
+from garrt_planner.density.experience import experience_class
+from garrt_planner.density.grid import DensityGrid
 from garrt_planner.encounter.colregs import Encounter
 from garrt_planner.nodes.density_message import from_message as grid_from_message
 from garrt_planner.planning.planner import Status
@@ -154,6 +156,7 @@ class Recorder:
         self.plans: list[PlanRecord] = []
         self.statuses: dict[str, tuple[str, str]] = {}
         self.area = None
+        self.grids: dict[float, DensityGrid] = {}
         self.density = None
         node = self.node
         node.create_subscription(VesselState, "own_ship/state", self._on_own, 1000)
@@ -192,9 +195,9 @@ class Recorder:
 
     def _on_grid(self, msg: DensityGridMsg) -> None:
         grid = grid_from_message(msg)
-        fits = grid.min_draught_m <= self.draught_m
-        if fits and (self.density is None or grid.min_draught_m > self.density.min_draught_m):
-            self.density = grid  # the class the planner uses: the largest <= the own draught
+        self.grids[grid.min_draught_m] = grid
+        chosen = experience_class(self.grids, self.draught_m)
+        self.density = self.grids[chosen.min_draught_m]  # the class the planner uses
 
     def _on_diagnostics(self, msg: DiagnosticArray) -> None:
         for status in msg.status:

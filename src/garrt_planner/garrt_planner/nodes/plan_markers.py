@@ -7,7 +7,7 @@ import math
 
 import numpy as np
 from geometry_msgs.msg import Point
-from std_msgs.msg import ColorRGBA
+from std_msgs.msg import ColorRGBA, Header
 from visualization_msgs.msg import Marker, MarkerArray
 
 from garrt_planner.encounter.kinematics import Vessel
@@ -20,10 +20,8 @@ DOMAIN = ColorRGBA(r=0.8, g=0.0, b=0.6, a=1.0)
 TREE = ColorRGBA(r=0.4, g=0.4, b=0.4, a=0.4)
 
 
-def _marker(ns: str, marker_id: int, kind: int, color: ColorRGBA, width: float, stamp) -> Marker:
-    marker = Marker(ns=ns, id=marker_id, type=kind, action=Marker.ADD, color=color)
-    marker.header.frame_id = "map"
-    marker.header.stamp = stamp
+def _marker(ns: str, marker_id: int, kind: int, color: ColorRGBA, width: float, header: Header) -> Marker:
+    marker = Marker(header=header, ns=ns, id=marker_id, type=kind, action=Marker.ADD, color=color)
     marker.pose.orientation.w = 1.0
     marker.scale.x = width
     return marker
@@ -38,23 +36,26 @@ def _circle(east: float, north: float, radius: float, vertices: int = 36) -> np.
     return np.column_stack([east + radius * np.sin(angles), north + radius * np.cos(angles)])
 
 
-def plan_markers(result: PlanResult, targets: list[Vessel], stamp, with_tree: bool = False) -> MarkerArray:
+def plan_markers(
+    result: PlanResult, targets: list[Vessel], stamp, frame_id: str, with_tree: bool = False
+) -> MarkerArray:
+    header = Header(stamp=stamp, frame_id=frame_id)
     markers = [Marker(action=Marker.DELETEALL)]
     if result.points is not None and len(result.points) >= 2:
-        path = _marker("plan/path", 0, Marker.LINE_STRIP, PATH, 8.0, stamp)
+        path = _marker("plan/path", 0, Marker.LINE_STRIP, PATH, 8.0, header)
         path.points = _points(result.points)
         markers.append(path)
         for k, waypoint in enumerate(result.waypoints):
-            circle = _marker("plan/acceptance", k, Marker.LINE_STRIP, ACCEPTANCE, 3.0, stamp)
+            circle = _marker("plan/acceptance", k, Marker.LINE_STRIP, ACCEPTANCE, 3.0, header)
             circle.points = _points(_circle(waypoint.east, waypoint.north, waypoint.acceptance_radius))
             markers.append(circle)
     for k, target in enumerate(targets):
-        domain = _marker("plan/target_domains", k, Marker.LINE_STRIP, DOMAIN, 4.0, stamp)
+        domain = _marker("plan/target_domains", k, Marker.LINE_STRIP, DOMAIN, 4.0, header)
         domain.points = _points(np.asarray(domain_polygon(target, 0.0).exterior.coords))
         markers.append(domain)
     search = result.search
     if with_tree and search is not None and search.tree_positions is not None:
-        tree = _marker("plan/tree", 0, Marker.LINE_LIST, TREE, 1.5, stamp)
+        tree = _marker("plan/tree", 0, Marker.LINE_LIST, TREE, 1.5, header)
         children = np.flatnonzero(search.tree_parents >= 0)
         segments = np.stack(
             [search.tree_positions[search.tree_parents[children]], search.tree_positions[children]], 1

@@ -1,8 +1,12 @@
-"""Translations between garrt_msgs and the planner core: vessel states in, waypoint sequences out."""
+"""Translations between messages and the planner core: vessel states in; waypoint sequences, the
+plan as nav_msgs/Path and what-if progress out."""
 
 from __future__ import annotations
 
 import math
+
+from geometry_msgs.msg import PoseStamped
+from nav_msgs.msg import Path
 
 from garrt_msgs.msg import VesselState, Waypoint, WaypointSequence
 from garrt_planner.encounter.kinematics import OwnShip, Vessel
@@ -24,13 +28,8 @@ def own_ship_from_message(
     )
 
 
-def waypoint_sequence(result: PlanResult, stamp=None) -> WaypointSequence:
-    msg = WaypointSequence()
-    msg.header.frame_id = "map"
-    if stamp is not None:
-        msg.header.stamp = stamp
-    msg.status = int(result.status)
-    msg.message = result.message
+def waypoint_sequence(result: PlanResult, stamp, frame_id: str) -> WaypointSequence:
+    msg = status_only(result.status, result.message, stamp, frame_id)
     msg.encounter = int(result.encounter)
     msg.target_mmsi = int(result.target_mmsi)
     msg.waypoints = [
@@ -44,9 +43,23 @@ def waypoint_sequence(result: PlanResult, stamp=None) -> WaypointSequence:
     return msg
 
 
-def status_only(status: int, message: str, stamp=None) -> WaypointSequence:
-    msg = WaypointSequence(status=status, message=message)
-    msg.header.frame_id = "map"
-    if stamp is not None:
-        msg.header.stamp = stamp
+def status_only(status: int, message: str, stamp, frame_id: str) -> WaypointSequence:
+    msg = WaypointSequence(status=int(status), message=message)
+    msg.header.frame_id = frame_id
+    msg.header.stamp = stamp
     return msg
+
+
+def path_message(sequence: WaypointSequence) -> Path:
+    """The waypoints as nav_msgs/Path (REP-103: x = east, y = north), each pose facing along the leg
+    that leaves it (the last along the leg that ends there); no poses when there are no waypoints."""
+    path = Path(header=sequence.header)
+    points = [(w.east, w.north) for w in sequence.waypoints]
+    for k, (east, north) in enumerate(points):
+        a, b = (k, k + 1) if k + 1 < len(points) else (k - 1, k)
+        yaw = math.atan2(points[b][1] - points[a][1], points[b][0] - points[a][0]) if a >= 0 else 0.0
+        pose = PoseStamped(header=sequence.header)
+        pose.pose.position.x, pose.pose.position.y = float(east), float(north)
+        pose.pose.orientation.z, pose.pose.orientation.w = math.sin(yaw / 2.0), math.cos(yaw / 2.0)
+        path.poses.append(pose)
+    return path

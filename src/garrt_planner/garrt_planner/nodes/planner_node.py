@@ -1,22 +1,32 @@
 """planner_node: watches the own ship and the traffic, and plans an evasive path when it must give way.
 
-Inputs: own ship (`own_ship/state`), tracked targets (`targets`) and AIS reports (`ais/reports`,
-turned into tracks by MMSI and dropped after `track_timeout_s`), the navigable area
-(`navigable_area`), the density grids (`density_grid`, or the `get_density_grid` service), and the
-nominal route (`nominal_route` as nav_msgs/Path, or the `nominal_route_latlon` parameter).
+A managed (lifecycle) node. configure: read and check every parameter (a bad one fails the transition
+with the reason on /diagnostics), make the publishers and the planning worker; activate: subscribe,
+serve and assess; deactivate: stop subscribing, serving and assessing (a plan still running is
+dropped); cleanup: free the worker, the chart, the grids and the tracks. With `autostart` (the
+default) it configures and activates itself; a lifecycle manager starts it with `autostart:=false`.
 
-Every `assess_period_s` the targets are assessed (CPA/TCPA, COLREGs rules 13-15). When the own ship
-must give way, a plan is made from its current position to a navigable point on the nominal route
-past the encounter; it is made again when a target changes beyond its prediction, when the plan is
-no longer feasible, and every `replan_period_s`. Planning runs on a worker thread with a deadline,
-so subscriptions and services stay responsive. Results go out on `waypoints` (WaypointSequence:
-NO_RISK with the nominal route when no deviation is needed, STAND_ON when own ship stands on),
-RViz markers on `planner/markers`, health on /diagnostics. `plan_path` answers what-if requests.
+Inputs: own ship (`own_ship/state`), tracked targets (`targets`) and AIS reports (`ais/reports`, best
+effort like any sensor data, turned into tracks by MMSI and dropped after `track_timeout_s`), the
+navigable area (`navigable_area`), the density grids (`density_grid`, or the `get_density_grid`
+service), the nominal route (`nominal_route` as nav_msgs/Path with `nominal_route_durability`, or
+the `nominal_route_latlon` parameter).
+
+The decisions (when and towards what to plan, the seed, the density class, late results) are the
+ROS-free `Supervisor`'s; this node translates messages for it, runs its plans on a worker thread
+with a deadline and publishes: `waypoints` (WaypointSequence), `plan` (nav_msgs/Path, the same
+waypoints), `planner/markers`, /diagnostics. What-if planning: the `compute_evasive_path` action
+(feedback and cancel) and the `plan_path` service.
+
+Threads: subscriptions, the assessment timer, the worker's results and the what-if requests run on
+different threads; every field they share is read and written under `_lock`. A what-if plans on a
+copy of the area of its own (shapely's prepared geometry is not thread-safe), one at a time.
 """
 
 from __future__ import annotations
 
 import dataclasses
+import functools
 import math
 import sys
 import threading
@@ -25,43 +35,45 @@ from concurrent.futures import Future, ThreadPoolExecutor
 
 import numpy as np
 from nav_msgs.msg import Path
-from rclpy.callback_groups import MutuallyExclusiveCallbackGroup
-from rclpy.node import Node
+from rclpy.action import ActionServer, CancelResponse
+from rclpy.callback_groups import MutuallyExclusiveCallbackGroup, ReentrantCallbackGroup
+from rclpy.lifecycle import LifecycleNode, LifecycleState, TransitionCallbackReturn
 from rclpy.parameter import Parameter
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 from visualization_msgs.msg import MarkerArray
 
 from garrt_enc.area_message import from_message as area_from_message
-from garrt_enc.ros_parameters import declare_parameters, parameter_values
+from garrt_enc.navigable_area import NavigableArea
+from garrt_enc.ros_parameters import declare_parameters, parameter_problems, parameter_values
 from garrt_enc.ros_runtime import run_node
 from garrt_enc.ros_status import NodeStatus
+from garrt_msgs.action import ComputeEvasivePath
 from garrt_msgs.msg import AisReport, VesselState, VesselStateArray, WaypointSequence
 from garrt_msgs.msg import DensityGrid as DensityGridMsg
 from garrt_msgs.msg import NavigableArea as NavigableAreaMsg
 from garrt_msgs.srv import GetDensityGrid, PlanPath
 from garrt_planner.density.frame import in_frame
-from garrt_planner.encounter.colregs import GIVE_WAY, ColregsParameters, Encounter, assess, held_encounters
-from garrt_planner.encounter.kinematics import OwnShip, Vessel
+from garrt_planner.encounter.kinematics import Vessel
 from garrt_planner.encounter.target_tracks import TargetTracks
 from garrt_planner.nodes.density_message import from_message as grid_from_message
 from garrt_planner.nodes.plan_markers import plan_markers
 from garrt_planner.nodes.plan_message import (
     own_ship_from_message,
+    path_message,
     status_only,
     vessel_from_message,
     waypoint_sequence,
 )
-from garrt_planner.nodes.planner_parameters import PARAMETERS
-from garrt_planner.planning.planner import (
-    PlannerParameters,
-    PlanningProblem,
-    PlanResult,
-    Status,
-    plan,
+from garrt_planner.nodes.planner_parameters import PARAMETERS, planner_parameters, supervisor_parameters
+from garrt_planner.planning.planner import PlanResult, Status, plan
+from garrt_planner.planning.supervisor import (
+    Picture,
+    PlanJob,
+    Report,
+    Supervisor,
+    independent_copy,
+    what_if_problem,
 )
-from garrt_planner.planning.replan_policy import ReplanPolicy, remaining_path_clear
-from garrt_planner.planning.route_goal import goal_on_route
-from garrt_planner.search.rrt_star import SearchParameters
 
 LATCHED = QoSProfile(
     depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL
@@ -72,94 +84,225 @@ LATCHED_GRIDS = QoSProfile(
     reliability=ReliabilityPolicy.RELIABLE,
     durability=DurabilityPolicy.TRANSIENT_LOCAL,
 )
-
+# SensorDataQoS, deeper: a best-effort subscription hears best-effort and reliable publishers alike.
+AIS_REPORTS = QoSProfile(
+    history=HistoryPolicy.KEEP_LAST,
+    depth=100,
+    reliability=ReliabilityPolicy.BEST_EFFORT,
+    durability=DurabilityPolicy.VOLATILE,
+)
+ROUTE_DURABILITY = {
+    "transient_local": DurabilityPolicy.TRANSIENT_LOCAL,
+    "volatile": DurabilityPolicy.VOLATILE,
+}
 MAX_CLOCK_AHEAD_S = 5.0  # how far a sender's clock may run ahead of this node's before its stamps are refused
+FEEDBACK_PERIOD_S = 0.2  # what-if progress at most this often
+PLANNED_STATUSES = (Status.SUCCESS, Status.NO_RISK, Status.STAND_ON)
+# Changing these re-plans the situation (the planner's own settings re-plan by themselves).
+REPLANNING_PARAMETERS = {
+    "own_length_m",
+    "own_draught_m",
+    "own_turning_radius_m",
+    "nominal_route_latlon",
+    "goal_past_encounter_m",
+}
+SUCCESS, FAILURE = TransitionCallbackReturn.SUCCESS, TransitionCallbackReturn.FAILURE
 
 
-class PlannerNode(Node):
+def _logged(transition):
+    """A lifecycle transition whose exception is reported (rclpy turns it into ERROR silently)."""
+
+    @functools.wraps(transition)
+    def run(self: PlannerNode, state: LifecycleState) -> TransitionCallbackReturn:
+        try:
+            return transition(self, state)
+        except Exception as error:
+            self._status.error(f"{transition.__name__} failed: {error!r}")
+            raise
+
+    return run
+
+
+class PlannerNode(LifecycleNode):
     def __init__(self) -> None:
         super().__init__("planner_node")
-        declare_parameters(self, PARAMETERS)
-        self._lock = threading.Lock()  # guards the state below against the worker and service threads
-        self._area = None
-        self._grids: dict[float, object] = {}
-        self._own_msg: VesselState | None = None
-        self._tracks = TargetTracks(self._value("track_timeout_s"))
-        self._route_msg: np.ndarray | None = None  # (k, 2) east/north from nominal_route
-        self._policy = ReplanPolicy()
-        self._current: PlanResult | None = None
-        self._last_situation: str | None = None
-        self._job: Future | None = None
-        self._job_deadline = 0.0
-        self._timeout_reported = False
-        self._worker = ThreadPoolExecutor(max_workers=1, thread_name_prefix="planning")
-        self._density_request = None
-        self._failed_attempts = 0  # NO_PATH plans in a row for the current encounter
-        self._held: dict[int, Encounter] = {}  # give-way encounters by MMSI until the target is past
-
-        self._waypoints = self.create_publisher(WaypointSequence, "waypoints", LATCHED)
-        self._markers = self.create_publisher(MarkerArray, "planner/markers", LATCHED)
+        self._refused_at_start = declare_parameters(self, PARAMETERS, strict=False)
         self._status = NodeStatus(self, "planner_node: evasive planning")
-        self.create_subscription(VesselState, "own_ship/state", self._on_own_ship, 10)
-        self.create_subscription(VesselStateArray, "targets", self._on_targets, 10)
-        self.create_subscription(AisReport, "ais/reports", self._on_ais, 100)
-        self.create_subscription(NavigableAreaMsg, "navigable_area", self._on_area, LATCHED)
-        self.create_subscription(DensityGridMsg, "density_grid", self._on_grid, LATCHED_GRIDS)
-        self.create_subscription(Path, "nominal_route", self._on_route, LATCHED)
-        self._density_client = self.create_client(GetDensityGrid, "get_density_grid")
-        self.create_service(
-            PlanPath, "plan_path", self._on_plan_path, callback_group=MutuallyExclusiveCallbackGroup()
-        )
+        self._lock = threading.Lock()  # guards the state below against the callbacks' threads
+        self._values: dict = parameter_values(self, PARAMETERS)
+        self._supervisor: Supervisor | None = None  # configured
+        self._tracks: TargetTracks | None = None
+        self._own_msg: VesselState | None = None
+        self._area: NavigableArea | None = None
+        self._grids: dict[float, object] = {}
+        self._route_msg: np.ndarray | None = None  # (k, 2) east/north from nominal_route
+        self._density_request = None
+        self._worker: ThreadPoolExecutor | None = None
+        self._outputs: dict[str, object] = {}
+        self._what_if_lock = threading.Lock()  # one what-if at a time, on the copy below
+        self._what_if_area: tuple[NavigableArea, NavigableArea] | None = None  # (the area, its copy)
+        self._stopping = threading.Event()  # ends a running what-if when the node deactivates
+        # while active: the subscriptions, the density client, the what-if service and action server
+        self._subscriptions_held: list = []
+        self._density_client = None  # under the lock (the assessment asks it)
+        self._plan_path_service = None
+        self._action_server: ActionServer | None = None
+        self._assess_group = MutuallyExclusiveCallbackGroup()
+        self._assess_timer = None
         self.add_post_set_parameters_callback(self._on_parameters_set)
-        self._assess_timer = self.create_timer(
-            self._value("assess_period_s"), self._assess, callback_group=MutuallyExclusiveCallbackGroup()
+        self._status.warn("unconfigured")
+        if self._values["autostart"] and self.trigger_configure() == SUCCESS:
+            self.trigger_activate()
+
+    # ---- lifecycle -----------------------------------------------------------------------------
+    @_logged
+    def on_configure(self, state: LifecycleState) -> TransitionCallbackReturn:
+        problems = [*self._refused_at_start.values(), *parameter_problems(self, PARAMETERS)]
+        if problems:
+            self._status.error(f"configure refused: {'; '.join(problems)}")
+            return FAILURE
+        values = parameter_values(self, PARAMETERS)
+        with self._lock:
+            self._values = values
+            self._supervisor = Supervisor(planner_parameters(values), supervisor_parameters(values))
+            self._tracks = TargetTracks(values["track_timeout_s"])
+        self._worker = ThreadPoolExecutor(max_workers=1, thread_name_prefix="planning")
+        self._outputs = {
+            "waypoints": self.create_lifecycle_publisher(WaypointSequence, "waypoints", LATCHED),
+            "plan": self.create_lifecycle_publisher(Path, "plan", LATCHED),
+            "markers": self.create_lifecycle_publisher(MarkerArray, "planner/markers", LATCHED),
+        }
+        self._status.ok("configured (inactive)")
+        return super().on_configure(state)
+
+    @_logged
+    def on_activate(self, state: LifecycleState) -> TransitionCallbackReturn:
+        result = super().on_activate(state)  # the publishers first: the timer may publish at once
+        values = self._values
+        route_qos = QoSProfile(
+            depth=1,
+            reliability=ReliabilityPolicy.RELIABLE,
+            durability=ROUTE_DURABILITY[values["nominal_route_durability"]],
         )
+        what_if = ReentrantCallbackGroup()  # a cancel must get through while a what-if runs
+        self._stopping.clear()
+        self._subscriptions_held = [
+            self.create_subscription(VesselState, "own_ship/state", self._on_own_ship, 10),
+            self.create_subscription(VesselStateArray, "targets", self._on_targets, 10),
+            self.create_subscription(AisReport, "ais/reports", self._on_ais, AIS_REPORTS),
+            self.create_subscription(NavigableAreaMsg, "navigable_area", self._on_area, LATCHED),
+            self.create_subscription(DensityGridMsg, "density_grid", self._on_grid, LATCHED_GRIDS),
+            self.create_subscription(Path, "nominal_route", self._on_route, route_qos),
+        ]
+        client = self.create_client(GetDensityGrid, "get_density_grid")
+        with self._lock:
+            self._density_client = client
+        self._plan_path_service = self.create_service(
+            PlanPath, "plan_path", self._on_plan_path, callback_group=what_if
+        )
+        self._action_server = ActionServer(
+            self,
+            ComputeEvasivePath,
+            "compute_evasive_path",
+            execute_callback=self._execute_what_if,
+            cancel_callback=lambda _: CancelResponse.ACCEPT,
+            callback_group=what_if,
+        )
+        self._start_timer(values["assess_period_s"])
+        self._status.ok("active")
+        return result
+
+    @_logged
+    def on_deactivate(self, state: LifecycleState) -> TransitionCallbackReturn:
+        self._stop_serving()
+        self._status.ok("deactivated (inactive)")
+        return super().on_deactivate(state)
+
+    @_logged
+    def on_cleanup(self, state: LifecycleState) -> TransitionCallbackReturn:
+        self._free()
+        self._status.warn("unconfigured")
+        return super().on_cleanup(state)
+
+    @_logged
+    def on_shutdown(self, state: LifecycleState) -> TransitionCallbackReturn:
+        self._stop_serving()
+        self._free()
+        return super().on_shutdown(state)
+
+    def on_error(self, state: LifecycleState) -> TransitionCallbackReturn:
+        self._stop_serving()
+        self._free()
+        self._status.error("an error in a transition: back to unconfigured")
+        return SUCCESS
+
+    def _stop_serving(self) -> None:
+        """Undo activate: no timer, subscriptions, client, service or action server; the running plan
+        is dropped. Waits for a running what-if, which the stop request ends early."""
+        if self._assess_timer is not None:
+            self.destroy_timer(self._assess_timer)
+            self._assess_timer = None
+        for subscription in self._subscriptions_held:
+            self.destroy_subscription(subscription)
+        self._subscriptions_held = []
+        self._stopping.set()
+        with self._what_if_lock:
+            if self._action_server is not None:
+                self._action_server.destroy()
+                self.destroy_service(self._plan_path_service)
+            self._action_server = self._plan_path_service = None
+        with self._lock:
+            if self._supervisor is not None:
+                self._supervisor.abandon()
+            client, self._density_client, self._density_request = self._density_client, None, None
+        if client is not None:
+            self.destroy_client(client)
+
+    def _free(self) -> None:
+        """Undo configure: the publishers, the worker and everything received."""
+        for publisher in self._outputs.values():
+            self.destroy_lifecycle_publisher(publisher)
+        self._outputs = {}
+        if self._worker is not None:
+            self._worker.shutdown(wait=False, cancel_futures=True)
+            self._worker = None
+        with self._lock:
+            self._supervisor = self._tracks = self._own_msg = self._area = self._route_msg = None
+            self._grids = {}
+        with self._what_if_lock:
+            self._what_if_area = None
+
+    def _start_timer(self, period_s: float) -> None:
+        if self._assess_timer is not None:
+            self.destroy_timer(self._assess_timer)
+        self._assess_timer = self.create_timer(period_s, self._assess, callback_group=self._assess_group)
+
+    def destroy_node(self) -> None:
+        if self._worker is not None:
+            self._worker.shutdown(wait=False, cancel_futures=True)
+        super().destroy_node()
 
     # ---- parameters ----------------------------------------------------------------------------
-    def _value(self, name: str):
-        return parameter_values(self, [s for s in PARAMETERS if s.name == name])[name]
-
     def _on_parameters_set(self, params: list[Parameter]) -> None:
+        names = {p.name for p in params}
+        for name in names:
+            self._refused_at_start.pop(name, None)  # a value set since start-up replaces the refused one
+        values = parameter_values(self, PARAMETERS)
         with self._lock:
-            self._last_situation = None  # plan again with the new settings
-            self._policy.forget()
-            self._tracks.timeout_s = self._value("track_timeout_s")
-
-    def _planner_parameters(self, values: dict) -> PlannerParameters:
-        search = SearchParameters(
-            step_m=values["step_m"],
-            time_budget_s=values["time_budget_s"],
-            max_iterations=max(1, values["max_iterations"]),
-            seed=values["seed"],
-        )
-        colregs = ColregsParameters(
-            overtaking_sector_deg=values["overtaking_sector_deg"],
-            head_on_bearing_deg=values["head_on_bearing_deg"],
-            reciprocal_tolerance_deg=values["reciprocal_tolerance_deg"],
-            dcpa_max_m=values["dcpa_max_m"],
-            tcpa_max_s=values["tcpa_max_s"],
-        )
-        return PlannerParameters(
-            domain_margin_m=values["domain_margin_m"],
-            w1=values["w1"],
-            w2=values["w2"],
-            search=search,
-            colregs=colregs,
-            sampler=values["sampler"],
-        )
+            self._values = values
+            if self._supervisor is None:
+                return  # applied at configure
+            self._supervisor.configure(planner_parameters(values), supervisor_parameters(values))
+            self._tracks.timeout_s = values["track_timeout_s"]
+            if names & REPLANNING_PARAMETERS:
+                self._supervisor.replan_now()
+        if "assess_period_s" in names and self._assess_timer is not None:
+            self._start_timer(values["assess_period_s"])
 
     def _now_s(self) -> float:
         return self.get_clock().now().nanoseconds * 1e-9
 
     # ---- inputs --------------------------------------------------------------------------------
-    def _on_own_ship(self, msg: VesselState) -> None:
-        fields = (msg.north, msg.east, msg.course, msg.speed)
-        if not all(math.isfinite(v) for v in fields) or msg.speed < 0:
-            self._status.warn("ignored an own-ship state with a NaN, infinite or negative field")
-            return
-        with self._lock:
-            self._own_msg = msg
-
     def _stamp_s(self, stamp) -> float:
         """The stamp in seconds (now when unset); NaN, so the update is refused, when in the future:
         a track stamped ahead of this clock would never go stale and would hide that MMSI's real reports."""
@@ -168,31 +311,44 @@ class PlannerNode(Node):
             return now
         return seconds if seconds <= now + MAX_CLOCK_AHEAD_S else math.nan
 
+    def _on_own_ship(self, msg: VesselState) -> None:
+        fields = (msg.north, msg.east, msg.course, msg.speed)
+        if not all(math.isfinite(v) for v in fields) or msg.speed < 0:
+            self._status.warn("ignored an own-ship state with a NaN, infinite or negative field")
+            return
+        if math.isnan(self._stamp_s(msg.header.stamp)):
+            self._status.warn("ignored an own-ship state stamped in the future")
+            return
+        with self._lock:
+            self._own_msg = msg
+
     def _on_targets(self, msg: VesselStateArray) -> None:
         time_s = self._stamp_s(msg.header.stamp)
         with self._lock:
-            for state in msg.vessels:
-                refused = self._tracks.update(vessel_from_message(state), time_s)
-                if refused:
-                    self.get_logger().warn(f"ignored target state: {refused}", throttle_duration_sec=5.0)
+            if self._tracks is None:
+                return
+            refusals = [self._tracks.update(vessel_from_message(state), time_s) for state in msg.vessels]
+        for refused in filter(None, refusals):
+            self.get_logger().warn(f"ignored target state: {refused}", throttle_duration_sec=5.0)
 
     def _on_ais(self, msg: AisReport) -> None:
-        with self._lock:
-            area = self._area
         course = msg.cog if math.isfinite(msg.cog) else msg.heading
-        if area is None or not (
+        if not (
             math.isfinite(msg.latitude)
             and math.isfinite(msg.longitude)
             and math.isfinite(course)
             and math.isfinite(msg.sog)
+            and -90 <= msg.latitude <= 90
+            and -180 <= msg.longitude <= 180
         ):
-            return  # without a chart there is no map frame; without course/speed no track
-        if not (-90 <= msg.latitude <= 90 and -180 <= msg.longitude <= 180):
-            return
-        east, north = area.frame.to_local(msg.longitude, msg.latitude)
-        vessel = Vessel(float(east), float(north), course, msg.sog, msg.length, int(msg.mmsi))
+            return  # without course/speed or a position, no track
+        time_s = self._stamp_s(msg.header.stamp)
         with self._lock:
-            refused = self._tracks.update(vessel, self._stamp_s(msg.header.stamp))
+            if self._area is None or self._tracks is None:
+                return  # without a chart there is no map frame
+            east, north = self._area.frame.to_local(msg.longitude, msg.latitude)
+            vessel = Vessel(float(east), float(north), course, msg.sog, msg.length, int(msg.mmsi))
+            refused = self._tracks.update(vessel, time_s)
         if refused:
             self.get_logger().warn(f"ignored AIS report: {refused}", throttle_duration_sec=5.0)
 
@@ -205,8 +361,8 @@ class PlannerNode(Node):
         with self._lock:
             self._area = area
             self._grids = {d: in_frame(g, area.frame) for d, g in self._grids.items()}
-            self._last_situation = None
-            self._policy.forget()
+            if self._supervisor is not None:
+                self._supervisor.replan_now()
         self.get_logger().info(
             f"navigable area for draught {area.draught_m:g} m: {area.area_m2 / 1e6:.1f} km2"
         )
@@ -229,217 +385,199 @@ class PlannerNode(Node):
             return
         with self._lock:
             self._route_msg = points
-            self._last_situation = None
+            if self._supervisor is not None:
+                self._supervisor.replan_now()
 
-    # ---- assessing and planning ----------------------------------------------------------------
-    def _route(self, area) -> np.ndarray | None:
-        if self._route_msg is not None:
-            return self._route_msg
-        latlon = np.asarray(self._value("nominal_route_latlon"), float)
-        if len(latlon) < 4 or len(latlon) % 2 or not np.isfinite(latlon).all():
-            return None
-        east, north = area.frame.to_local(latlon[1::2], latlon[0::2])
-        return np.column_stack([east, north])
-
-    def _density_for(self, draught_m: float):
-        fitting = [d for d in self._grids if d <= draught_m]
-        if fitting:
-            return self._grids[max(fitting)]
-        if (
-            self._value("use_density_service")
-            and self._density_request is None
-            and self._density_client.service_is_ready()
-        ):
-            self._density_request = self._density_client.call_async(
-                GetDensityGrid.Request(min_draught=draught_m)
-            )
-            self._density_request.add_done_callback(self._on_density_reply)
-        return None
+    def _request_density(self, draught_m: float) -> None:
+        """Ask density_node for a grid (once at a time) when none has been received."""
+        with self._lock:
+            client = self._density_client
+            if (
+                not self._values["use_density_service"]
+                or self._density_request is not None
+                or client is None
+                or not client.service_is_ready()
+            ):
+                return
+            request = self._density_request = client.call_async(GetDensityGrid.Request(min_draught=draught_m))
+        request.add_done_callback(self._on_density_reply)
 
     def _on_density_reply(self, future) -> None:
         reply = future.result()
         if reply is not None and reply.success:
             self._on_grid(reply.grid)
-        self._density_request = None
+        with self._lock:
+            self._density_request = None
 
-    def _own_ship(self, msg: VesselState, values: dict) -> OwnShip:
-        return own_ship_from_message(
-            msg, values["own_length_m"], values["own_draught_m"], values["own_turning_radius_m"]
+    # ---- assessing and planning ----------------------------------------------------------------
+    def _picture(self) -> Picture:
+        """What the supervisor assesses: the own ship, the targets predicted to the time of its
+        state (plan time 0), the chart, the route and the grids. Called under the lock."""
+        values, own_msg = self._values, self._own_msg
+        if own_msg is None:
+            return Picture(None, math.nan)
+        time_s = self._stamp_s(own_msg.header.stamp)
+        own = own_ship_from_message(
+            own_msg, values["own_length_m"], values["own_draught_m"], values["own_turning_radius_m"]
         )
+        targets = self._tracks.vessels_at(time_s)
+        return Picture(own, time_s, targets, self._area, self._route(), dict(self._grids))
 
-    def _publish(self, message: WaypointSequence) -> None:
-        message.header.stamp = self.get_clock().now().to_msg()
-        self._waypoints.publish(message)
+    def _route(self) -> np.ndarray | None:
+        if self._route_msg is not None:
+            return self._route_msg
+        latlon = np.asarray(self._values["nominal_route_latlon"], float)
+        if self._area is None or len(latlon) < 4 or len(latlon) % 2 or not np.isfinite(latlon).all():
+            return None
+        east, north = self._area.frame.to_local(latlon[1::2], latlon[0::2])
+        return np.column_stack([east, north])
 
     def _assess(self) -> None:
-        values = parameter_values(self, PARAMETERS)
         with self._lock:
-            area, own_msg = self._area, self._own_msg
+            if self._supervisor is None:
+                return
             self._tracks.drop_stale(self._now_s())
-            job = self._job
-        if own_msg is None:
-            return
-        # Plan time 0 is the time of the own ship's state: the targets are predicted to it.
-        now = self._stamp_s(own_msg.header.stamp)
-        with self._lock:
-            targets = self._tracks.vessels_at(now)
-        if area is None:
-            if self._last_situation != "no_chart":
-                self._last_situation = "no_chart"
-                self._publish(status_only(Status.NO_CHART, "no navigable area received yet"))
-                self._status.warn("waiting for the navigable area")
-            return
-        if job is not None and not job.done():
-            if time.monotonic() > self._job_deadline and not self._timeout_reported:
-                self._timeout_reported = True
-                self._publish(status_only(Status.TIMEOUT, "planning did not finish before its deadline"))
-                self._status.error("planning missed its deadline")
-            return
-        own = self._own_ship(own_msg, values)
-        params = self._planner_parameters(values)
-        with self._lock:
-            assessments = assess(own, targets, params.colregs, self._held)
-            self._held = held_encounters(assessments)
-        give_way = sorted((a for a in assessments if a.encounter in GIVE_WAY), key=lambda a: a.tcpa_s)
-        if give_way:
-            reason = self._policy.reason(now, [a.target for a in give_way])
-            if reason is None and self._current is not None and self._current.points is not None:
-                if not remaining_path_clear(area, own, targets, assessments, self._current.points):
-                    reason = "the current plan is no longer feasible"
-            if reason is None:
-                return
-            # After a NO_PATH the goal moves further along the route (more room to return to it).
-            past = values["goal_past_encounter_m"] * (1 + self._failed_attempts)
-            ahead = own.speed * max(give_way[0].tcpa_s, 0.0) + past
-            self._last_situation = "give_way"
-        else:
-            situation = "stand_on" if any(a.at_risk for a in assessments) else "no_risk"
-            if situation == self._last_situation:
-                return
-            self._last_situation, reason = situation, situation.replace("_", " ")
-            ahead = math.inf  # the end of the route
-            self._policy.forget()
-            self._failed_attempts = 0
-        self._submit(area, own, targets, values, params, ahead, now, reason)
+            action = self._supervisor.step(self._picture(), time.monotonic())
+        if isinstance(action, Report):
+            self._publish_report(action)
+        elif isinstance(action, PlanJob):
+            self._submit(action)
 
-    def _goal(self, area, own: OwnShip, ahead_m: float) -> np.ndarray | None:
-        route = self._route(area)
-        if route is not None:
-            return goal_on_route(route, own.position, ahead_m, lambda e, n: bool(area.contains(e, n)))
-        if not math.isfinite(ahead_m):
-            return None
-        return own.position + ahead_m * np.array([math.sin(own.course), math.cos(own.course)])
+    def _submit(self, job: PlanJob) -> None:
+        self.get_logger().info(f"planning: {job.reason}")
+        if job.experience is None:
+            self._request_density(job.problem.own_ship.draught)
+        try:
+            future = self._worker.submit(plan, job.problem, job.params)
+        except (RuntimeError, AttributeError):  # the worker was shut down meanwhile (cleanup)
+            return
+        future.add_done_callback(functools.partial(self._on_planned, job))
 
-    def _submit(self, area, own, targets, values, params, ahead_m, now, reason) -> None:
-        goal = self._goal(area, own, ahead_m)
-        if goal is None:
-            self._publish(
-                status_only(
-                    Status.GOAL_NOT_NAVIGABLE,
-                    "no navigable goal on the nominal route ahead of the own ship"
-                    if self._route(area) is not None
-                    else "no nominal route: set nominal_route_latlon or publish nominal_route",
-                )
+    def _on_planned(self, job: PlanJob, future: Future) -> None:
+        try:
+            result = future.result()
+        except Exception as error:  # a planner bug must not take the node down: report it
+            self._status.error(f"planning failed: {error!r}")
+            result = PlanResult(Status.NO_PATH, f"planning failed: {error}")
+        with self._lock:
+            supervisor, values = self._supervisor, self._values
+            published = None if supervisor is None else supervisor.finished(job.job_id, result)
+            if published is not None:
+                counters = {**dataclasses.asdict(supervisor.counters), "tracks": len(self._tracks)}
+        if published is None:
+            self.get_logger().warn(
+                f"dropped the result of plan {job.job_id} ({result.status.name}): it came after its "
+                "deadline or the node stopped planning"
             )
             return
-        with self._lock:
-            density = self._density_for(own.draught)
-        route = self._route(area)
-        problem = PlanningProblem(
-            area,
-            own,
-            (float(goal[0]), float(goal[1])),
-            targets,
-            density,
-            nominal_route=None if route is None else route.tolist(),
-            held_encounters=dict(self._held),
+        stamp = self.get_clock().now().to_msg()
+        sequence = waypoint_sequence(published, stamp, values["frame_id"])
+        markers = plan_markers(
+            published, job.problem.targets, stamp, values["frame_id"], values["publish_tree"]
         )
-        # Same inputs and seed give the same plan; a retry after NO_PATH draws other samples.
-        search = dataclasses.replace(params.search, seed=params.search.seed + self._failed_attempts)
-        params = dataclasses.replace(params, search=search)
-        self._job_deadline = time.monotonic() + values["time_budget_s"] + values["deadline_margin_s"]
-        self._timeout_reported = False
-        self.get_logger().info(f"planning: {reason}")
-        job = self._worker.submit(plan, problem, params)
-        job.add_done_callback(lambda done: self._on_planned(done, targets, now, values["publish_tree"]))
-        with self._lock:
-            self._job = job
+        self._publish(sequence, markers)
+        self._report_plan(published, job, counters)
 
-    def _on_planned(self, job: Future, targets: list[Vessel], planned_at: float, with_tree: bool) -> None:
-        try:
-            result = job.result()
-        except Exception as error:  # a planner bug must not take the node down: report it
-            self._publish(status_only(Status.NO_PATH, f"planning failed: {error}"))
-            self._status.error(f"planning failed: {error!r}")
-            return
-        with self._lock:
-            self._current = result
-            if result.status == Status.SUCCESS:
-                self._policy.planned(planned_at, targets)
-            self._failed_attempts = self._failed_attempts + 1 if result.status == Status.NO_PATH else 0
-        self._publish(waypoint_sequence(result))
-        self._markers.publish(plan_markers(result, targets, self.get_clock().now().to_msg(), with_tree))
-        report = (
-            self._status.ok
-            if result.status in (Status.SUCCESS, Status.NO_RISK, Status.STAND_ON)
-            else self._status.warn
-        )
+    def _report_plan(self, result: PlanResult, job: PlanJob, counters: dict) -> None:
+        experience = job.experience
+        density = "none received" if experience is None else experience.describe()
+        fine = result.status in PLANNED_STATUSES and (experience is None or experience.deep_enough)
+        report = self._status.ok if fine else self._status.warn
         report(
             f"{result.status.name}: {result.message}",
             encounter=result.encounter.name,
             target_mmsi=result.target_mmsi,
             planning_time_s=f"{result.planning_time_s:.3f}",
             iterations=result.iterations,
+            density=density,
+            density_deep_enough=experience is not None and experience.deep_enough,
+            **counters,
         )
+
+    def _publish_report(self, report: Report) -> None:
+        with self._lock:
+            frame_id = self._values["frame_id"]
+        self._publish(status_only(report.status, report.message, self.get_clock().now().to_msg(), frame_id))
+        (self._status.error if report.status == Status.TIMEOUT else self._status.warn)(report.message)
+
+    def _publish(self, sequence: WaypointSequence, markers: MarkerArray | None = None) -> None:
+        """The plan on `waypoints` and as a Path on `plan` (empty without waypoints, so a display
+        does not keep showing a plan that no longer holds); nothing once cleaned up."""
+        outputs = self._outputs
+        if not outputs:
+            return
+        outputs["waypoints"].publish(sequence)
+        outputs["plan"].publish(path_message(sequence))
+        if markers is not None:
+            outputs["markers"].publish(markers)
+
+    # ---- what-if planning ----------------------------------------------------------------------
+    def _what_if(self, own_msg, turning_radius: float, goal, target_msgs, stop=None) -> WaypointSequence:
+        """Plan a what-if request on the area's copy of its own; a bad request gets a status."""
+        with self._lock:
+            area, grids, values = self._area, dict(self._grids), self._values
+        stamp, frame_id = self.get_clock().now().to_msg(), values["frame_id"]
+        if area is None:
+            return status_only(Status.NO_CHART, "no navigable area received yet", stamp, frame_id)
+        radius = turning_radius if turning_radius > 0 else values["own_turning_radius_m"]
+        own = own_ship_from_message(own_msg, values["own_length_m"], values["own_draught_m"], radius)
+        targets = [vessel_from_message(t) for t in target_msgs]
+        with self._what_if_lock:
+            if self._what_if_area is None or self._what_if_area[0] is not area:
+                self._what_if_area = (area, independent_copy(area))
+            problem, experience = what_if_problem(
+                self._what_if_area[1], own, (goal.east, goal.north), targets, grids
+            )
+            try:
+                result = plan(problem, planner_parameters(values), stop)
+            except Exception as error:  # as on the worker: a planner bug must not end the node
+                self._status.error(f"what-if planning failed: {error!r}")
+                return status_only(Status.NO_PATH, f"planning failed: {error}", stamp, frame_id)
+        if experience is not None and not experience.deep_enough:
+            result.message += f"; {experience.describe()}"
+        return waypoint_sequence(result, stamp, frame_id)
 
     def _on_plan_path(self, request: PlanPath.Request, response: PlanPath.Response) -> PlanPath.Response:
-        values = parameter_values(self, PARAMETERS)
-        with self._lock:
-            area = self._area
-            density = None
-        if area is None:
-            response.plan = status_only(Status.NO_CHART, "no navigable area received yet")
-            return response
-        own = self._own_ship(request.own_ship, values)
-        if request.turning_radius > 0:
-            own = OwnShip(
-                own.east,
-                own.north,
-                own.course,
-                own.speed,
-                own.length,
-                own.mmsi,
-                own.draught,
-                request.turning_radius,
-            )
-        with self._lock:
-            density = self._density_for(own.draught)
-        problem = PlanningProblem(
-            area,
-            own,
-            (request.goal.east, request.goal.north),
-            [vessel_from_message(t) for t in request.targets],
-            density,
-            plan_without_risk=True,
-        )
-        stamp = self.get_clock().now().to_msg()
-        try:
-            result = plan(problem, self._planner_parameters(values))
-        except Exception as error:  # as on the worker: a bad setting or a planner bug must not end the node
-            status = Status.INVALID_INPUT if isinstance(error, ValueError) else Status.NO_PATH
-            response.plan = status_only(status, f"planning failed: {error}", stamp)
-            self._status.error(f"plan_path failed: {error!r}")
-            return response
-        response.plan = waypoint_sequence(result, stamp)
+        response.plan = self._what_if(request.own_ship, request.turning_radius, request.goal, request.targets)
         return response
 
-    def destroy_node(self) -> None:
-        self._worker.shutdown(wait=False, cancel_futures=True)
-        super().destroy_node()
+    def _execute_what_if(self, goal_handle) -> ComputeEvasivePath.Result:
+        request, started = goal_handle.request, time.monotonic()
+        last_feedback = [-math.inf]
+
+        def stop(iterations: int, best_cost: float) -> bool:
+            now = time.monotonic()
+            if now - last_feedback[0] >= FEEDBACK_PERIOD_S:
+                last_feedback[0] = now
+                goal_handle.publish_feedback(
+                    ComputeEvasivePath.Feedback(
+                        iterations=iterations,
+                        best_cost=best_cost if math.isfinite(best_cost) else math.nan,
+                        elapsed=now - started,
+                    )
+                )
+            return goal_handle.is_cancel_requested or self._stopping.is_set()
+
+        sequence = self._what_if(
+            request.own_ship, request.turning_radius, request.goal, request.targets, stop
+        )
+        if goal_handle.is_cancel_requested:
+            goal_handle.canceled()
+            message = f"cancelled after {sequence.iterations} iterations"
+            sequence = status_only(Status.NO_PATH, message, sequence.header.stamp, sequence.header.frame_id)
+        elif self._stopping.is_set():
+            goal_handle.abort()
+            sequence = status_only(
+                Status.NO_PATH, "the planner stopped serving", sequence.header.stamp, sequence.header.frame_id
+            )
+        else:
+            goal_handle.succeed()
+        return ComputeEvasivePath.Result(plan=sequence)
 
 
 def main(args: list[str] | None = None) -> int:
-    return run_node(PlannerNode, args=args)
+    # Subscriptions, the assessment, a what-if and a cancel of it each need a thread at times.
+    return run_node(PlannerNode, args=args, threads=4)
 
 
 if __name__ == "__main__":

@@ -1,20 +1,31 @@
-"""The planner node's ROS parameters: what a user tunes, with descriptors and defaults.
+"""The planner node's ROS parameters: what a user tunes, with descriptors, ranges and choices, and the
+core settings they make.
 
-Defaults come from the core's own parameter classes, so the node and `garrt plan` agree.
+Every default comes from the core's own parameter classes (PlannerParameters, SearchParameters,
+ColregsParameters, SupervisorParameters, ReplanParameters), so the node and `garrt plan` agree.
+`RUN_TIME` names what a running node applies at once; the rest are read-only (fixed at start-up).
 """
 
 from __future__ import annotations
+
+from typing import Any
 
 from rclpy.parameter import Parameter
 
 from garrt_enc.ros_parameters import ParameterSpec
 from garrt_planner.encounter.colregs import ColregsParameters
 from garrt_planner.encounter.target_tracks import DEFAULT_TIMEOUT_S
-from garrt_planner.planning.planner import DEFAULT_DOMAIN_MARGIN_M
+from garrt_planner.planning.planner import SAMPLERS, PlannerParameters
 from garrt_planner.planning.replan_policy import ReplanParameters
+from garrt_planner.planning.supervisor import SupervisorParameters
 from garrt_planner.search.rrt_star import SearchParameters
 
-SEARCH_DEFAULTS = SearchParameters()
+PLANNER = PlannerParameters()
+SEARCH = PLANNER.search
+COLREGS = PLANNER.colregs
+SUPERVISOR = SupervisorParameters()
+REPLAN = SUPERVISOR.replan
+DURABILITIES = ("transient_local", "volatile")
 
 PARAMETERS = [
     # own ship particulars (a VesselState's own length/draught win when it carries them)
@@ -30,90 +41,100 @@ PARAMETERS = [
         "own_turning_radius_m", 500.0, "own ship minimum turning radius, m", minimum=0.0, maximum=20000.0
     ),
     # cost and search
-    ParameterSpec("w1", 1.0, "weight of the density term: w1 * integral(1 - F) ds", minimum=0.0),
-    ParameterSpec("w2", 1.0, "weight of the path length", minimum=0.0),
+    ParameterSpec("w1", PLANNER.w1, "weight of the density term: w1 * integral(1 - F) ds", minimum=0.0),
+    ParameterSpec("w2", PLANNER.w2, "weight of the path length", minimum=0.0),
     ParameterSpec(
-        "time_budget_s",
-        SEARCH_DEFAULTS.time_budget_s,
-        "RRT* time budget per plan, s",
-        minimum=0.01,
-        maximum=60.0,
+        "time_budget_s", SEARCH.time_budget_s, "RRT* time budget per plan, s", minimum=0.01, maximum=60.0
     ),
     ParameterSpec(
         "deadline_margin_s",
-        0.5,
+        SUPERVISOR.deadline_margin_s,
         "a plan not back within budget + this margin is a TIMEOUT, s",
         minimum=0.0,
         maximum=60.0,
     ),
-    ParameterSpec("max_iterations", SEARCH_DEFAULTS.max_iterations, "RRT* iteration cap per plan"),
+    ParameterSpec(
+        "max_iterations", SEARCH.max_iterations, "RRT* iteration cap per plan", minimum=1, maximum=10**8
+    ),
     ParameterSpec(
         "domain_margin_m",
-        DEFAULT_DOMAIN_MARGIN_M,
+        PLANNER.domain_margin_m,
         "kept clear beyond each target's 8L x 3.2L comfort zone, for track-keeping error, m",
         minimum=0.0,
         maximum=5000.0,
     ),
-    ParameterSpec("step_m", SEARCH_DEFAULTS.step_m, "RRT* extension step, m", minimum=1.0, maximum=100000.0),
+    ParameterSpec("step_m", SEARCH.step_m, "RRT* extension step, m", minimum=1.0, maximum=100000.0),
     ParameterSpec(
-        "seed", SEARCH_DEFAULTS.seed, "random seed of the search (same inputs and seed: same plan)"
+        "seed",
+        SEARCH.seed,
+        "random seed of the search (same inputs and seed: same plan)",
+        minimum=0,
+        maximum=2**32 - 1,
     ),
-    ParameterSpec("sampler", "triangulation", "triangulation (the paper's) or rejection (the baseline)"),
+    ParameterSpec(
+        "sampler",
+        PLANNER.sampler,
+        "triangulation (the paper's) or rejection (the baseline)",
+        choices=SAMPLERS,
+    ),
     # COLREGs and risk (defaults: see garrt_planner.encounter.colregs)
-    ParameterSpec(
-        "dcpa_max_m", ColregsParameters.dcpa_max_m, "a target is at risk when DCPA <= this, m", minimum=0.0
-    ),
-    ParameterSpec("tcpa_max_s", ColregsParameters.tcpa_max_s, "... and 0 <= TCPA <= this, s", minimum=0.0),
+    ParameterSpec("dcpa_max_m", COLREGS.dcpa_max_m, "a target is at risk when DCPA <= this, m", minimum=0.0),
+    ParameterSpec("tcpa_max_s", COLREGS.tcpa_max_s, "... and 0 <= TCPA <= this, s", minimum=0.0),
     ParameterSpec(
         "head_on_bearing_deg",
-        ColregsParameters.head_on_bearing_deg,
+        COLREGS.head_on_bearing_deg,
         "head-on: target within this of own bow, deg",
         minimum=0.0,
         maximum=90.0,
     ),
     ParameterSpec(
         "reciprocal_tolerance_deg",
-        ColregsParameters.reciprocal_tolerance_deg,
+        COLREGS.reciprocal_tolerance_deg,
         "head-on: courses reciprocal within this, deg",
         minimum=0.0,
         maximum=90.0,
     ),
     ParameterSpec(
         "overtaking_sector_deg",
-        ColregsParameters.overtaking_sector_deg,
+        COLREGS.overtaking_sector_deg,
         "overtaking: relative bearing beyond this (rule 13: 112.5), deg",
         minimum=90.0,
         maximum=180.0,
     ),
     # replanning
-    ParameterSpec("assess_period_s", 1.0, "how often the traffic is assessed, s", minimum=0.05, maximum=60.0),
     ParameterSpec(
-        "replan_period_s",
-        ReplanParameters.period_s,
-        "replan at least this often in an encounter, s",
-        minimum=0.5,
+        "assess_period_s",
+        SUPERVISOR.assess_period_s,
+        "how often the traffic is assessed, s",
+        minimum=0.05,
+        maximum=60.0,
+    ),
+    ParameterSpec(
+        "replan_period_s", REPLAN.period_s, "replan at least this often in an encounter, s", minimum=0.5
     ),
     ParameterSpec(
         "target_position_tolerance_m",
-        ReplanParameters.target_position_tolerance_m,
+        REPLAN.target_position_tolerance_m,
         "replan when a target is this far from its predicted position, m",
         minimum=0.0,
     ),
     ParameterSpec(
         "target_course_tolerance_deg",
-        ReplanParameters.target_course_tolerance_deg,
+        REPLAN.target_course_tolerance_deg,
         "... or its course changed by more than this, deg",
         minimum=0.0,
+        maximum=180.0,
     ),
     ParameterSpec(
         "goal_past_encounter_m",
-        1500.0,
+        SUPERVISOR.goal_past_encounter_m,
         "goal distance along the route past the own ship's position at TCPA, m",
         minimum=0.0,
     ),
     ParameterSpec(
         "track_timeout_s", DEFAULT_TIMEOUT_S, "AIS/target tracks older than this are dropped, s", minimum=1.0
     ),
+    # inputs and outputs
     ParameterSpec(
         "nominal_route_latlon",
         [],
@@ -121,7 +142,64 @@ PARAMETERS = [
         array_type=Parameter.Type.DOUBLE_ARRAY,
     ),
     ParameterSpec(
+        "nominal_route_durability",
+        DURABILITIES[0],
+        "durability of the nominal_route subscription: transient_local (latched publishers only) or "
+        "volatile (any publisher; a latched route is then missed if published before the planner starts)",
+        choices=DURABILITIES,
+        read_only=True,
+    ),
+    ParameterSpec("frame_id", "map", "frame of the plans, markers and Path published (x = east, y = north)"),
+    ParameterSpec(
         "use_density_service", True, "ask density_node's get_density_grid when no grid was received"
     ),
     ParameterSpec("publish_tree", False, "add the search tree to the RViz markers"),
+    ParameterSpec(
+        "autostart",
+        True,
+        "configure and activate at start-up; false: stay unconfigured for a lifecycle manager",
+        read_only=True,
+    ),
 ]
+
+SPECS = {spec.name: spec for spec in PARAMETERS}
+
+
+def planner_parameters(values: dict[str, Any]) -> PlannerParameters:
+    """The planner core's settings from the parameter values."""
+    search = SearchParameters(
+        step_m=values["step_m"],
+        time_budget_s=values["time_budget_s"],
+        max_iterations=values["max_iterations"],
+        seed=values["seed"],
+    )
+    colregs = ColregsParameters(
+        overtaking_sector_deg=values["overtaking_sector_deg"],
+        head_on_bearing_deg=values["head_on_bearing_deg"],
+        reciprocal_tolerance_deg=values["reciprocal_tolerance_deg"],
+        dcpa_max_m=values["dcpa_max_m"],
+        tcpa_max_s=values["tcpa_max_s"],
+    )
+    return PlannerParameters(
+        w1=values["w1"],
+        w2=values["w2"],
+        search=search,
+        colregs=colregs,
+        sampler=values["sampler"],
+        domain_margin_m=values["domain_margin_m"],
+    )
+
+
+def supervisor_parameters(values: dict[str, Any]) -> SupervisorParameters:
+    """When and towards what the node plans, from the parameter values."""
+    replan = ReplanParameters(
+        period_s=values["replan_period_s"],
+        target_position_tolerance_m=values["target_position_tolerance_m"],
+        target_course_tolerance_deg=values["target_course_tolerance_deg"],
+    )
+    return SupervisorParameters(
+        assess_period_s=values["assess_period_s"],
+        goal_past_encounter_m=values["goal_past_encounter_m"],
+        deadline_margin_s=values["deadline_margin_s"],
+        replan=replan,
+    )

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import math
 import time
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from enum import IntEnum
 
@@ -72,6 +73,9 @@ class PlanningProblem:
     nominal_route: list[tuple[float, float]] | None = None  # (east, north) points, used for NO_RISK/STAND_ON
     plan_without_risk: bool = False  # search a route even when no target is at risk
     held_encounters: dict[int, Encounter] = field(default_factory=dict)  # by MMSI: see colregs.assess
+    # The targets already assessed (one per target, in order), so a caller that decided to plan on
+    # an assessment plans on that same one; None: plan() assesses them.
+    assessments: list[Assessment] | None = None
 
 
 @dataclass
@@ -135,14 +139,20 @@ def _result_with_points(
     result.cost = cost.path_cost(points)
 
 
-def plan(problem: PlanningProblem, params: PlannerParameters = PlannerParameters()) -> PlanResult:
-    """Plan an evasive path (or say why there is none); planning_time_s is the wall time of it all."""
+def plan(
+    problem: PlanningProblem,
+    params: PlannerParameters = PlannerParameters(),
+    stop: Callable[[int, float], bool] | None = None,
+) -> PlanResult:
+    """Plan an evasive path (or say why there is none); planning_time_s is the wall time of it all.
+
+    `stop(iterations, best cost)` is asked during the search, where its deadline is: True ends it."""
     start = time.perf_counter()
     budget = params.search.time_budget_s
     # Set-up and search end before the last SHORTENING_SHARE of the budget, shortening at the budget:
     # only the final checks run past it.
     deadlines = (start + budget * (1.0 - SHORTENING_SHARE), start + budget) if budget else (None, None)
-    result = _plan(problem, params, *deadlines)
+    result = _plan(problem, params, *deadlines, stop)
     if not result.density_used and result.status != Status.INVALID_INPUT:
         reason = "no density" if problem.density is None else "w1 = 0"
         result.message += f" ({reason}: w1 has no effect, cost = w2 * length)"
@@ -155,6 +165,7 @@ def _plan(
     params: PlannerParameters,
     search_deadline: float | None,
     shortening_deadline: float | None,
+    stop: Callable[[int, float], bool] | None = None,
 ) -> PlanResult:
     if params.sampler not in SAMPLERS:
         raise ValueError(f"unknown sampler {params.sampler!r}, expected one of {SAMPLERS}")
@@ -163,7 +174,11 @@ def _plan(
         return PlanResult(Status.INVALID_INPUT, problem_error)
     cost = PathCost(params.w1, params.w2, problem.density)
     own, area = problem.own_ship, problem.area
-    assessments = assess(own, problem.targets, params.colregs, problem.held_encounters)
+    assessments = problem.assessments
+    if assessments is None:
+        assessments = assess(own, problem.targets, params.colregs, problem.held_encounters)
+    elif [a.target for a in assessments] != list(problem.targets):
+        return PlanResult(Status.INVALID_INPUT, "the assessments given are not of the problem's targets")
     result = PlanResult(Status.SUCCESS, "", assessments, density_used=cost.uses_density)
     if area.draught_m < own.draught:
         result.status = Status.NO_CHART
@@ -224,7 +239,7 @@ def _plan(
         result.encounter, result.target_mmsi = give_way[0].encounter, give_way[0].target.mmsi
 
     sampler = area.triangulation_sampler() if params.sampler == "triangulation" else area.rejection_sampler()
-    search = RRTStar(feasibility, cost, sampler, problem.goal, params.search).run(search_deadline)
+    search = RRTStar(feasibility, cost, sampler, problem.goal, params.search).run(search_deadline, stop)
     result.search, result.iterations = search, search.iterations
     result.first_solution_s, result.trace = search.first_solution_s, search.trace
     if search.path is None:

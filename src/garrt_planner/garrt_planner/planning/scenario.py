@@ -301,6 +301,7 @@ def load_density(scenario: Scenario, area: NavigableArea) -> DensityGrid | None:
     if scenario.density is None:
         return None
     from garrt_planner.density.build import DensityParams, build_density_grid_from_files
+    from garrt_planner.density.experience import experience_class
     from garrt_planner.density.grid import DensityGrid
 
     spec, frame = scenario.density, area.frame
@@ -312,6 +313,12 @@ def load_density(scenario: Scenario, area: NavigableArea) -> DensityGrid | None:
             raise InputError(
                 f"{spec['grid']}: density grid origin ({grid.origin_lat}, {grid.origin_lon}) differs from the "
                 f"chart frame ({frame.origin_lat}, {frame.origin_lon})"
+            )
+        experience = experience_class([grid.min_draught_m], scenario.own_ship.draught_m)
+        if not experience.deep_enough:  # the experience must be of vessels at least as deep
+            raise InputError(
+                f"{spec['grid']}: {experience.describe()}; make the grid with "
+                f"`garrt density ... --min-draught {scenario.own_ship.draught_m:g}`"
             )
         return grid
     pad = DENSITY_PAD_BANDWIDTHS * spec["bandwidth_m"]

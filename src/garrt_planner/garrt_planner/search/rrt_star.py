@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import math
 import time
+from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -392,9 +393,12 @@ class RRTStar:
             self.goal_index, _ = self._insert_best(self.goal, np.union1d(self._near(self.goal, step), [new]))
         return new
 
-    def run(self, deadline: float | None = None) -> SearchResult:
+    def run(
+        self, deadline: float | None = None, stop: Callable[[int, float], bool] | None = None
+    ) -> SearchResult:
         """Search until the iteration cap or the time budget; `deadline` (a time.perf_counter() value)
-        ends it earlier, so a caller can count its own set-up against the budget."""
+        ends it earlier, so a caller can count its own set-up against the budget. `stop(iterations,
+        best cost)`, asked where the deadline is checked, ends it when it returns True (a cancel)."""
         params = self.params
         t_start = time.perf_counter()
         deadline = min(
@@ -403,7 +407,11 @@ class RRTStar:
         )
         max_iterations = params.max_iterations or math.inf
         first_solution, trace, iterations = None, [], 0
-        while iterations < max_iterations and time.perf_counter() < deadline:
+        while (
+            iterations < max_iterations
+            and time.perf_counter() < deadline
+            and not (stop is not None and stop(iterations, self.best_cost))
+        ):
             iterations += 1
             sample = self._next_sample()
             new = self._extend(sample, self._nearest(sample))

@@ -1,0 +1,273 @@
+"""The planner node's decisions, without ROS: when to plan, towards which goal, with which seed and
+density, and what becomes of each result.
+
+Every assessment period the node hands `Supervisor.step()` its latest picture (own ship, targets
+predicted to the own ship's time, chart, route, density grids). The supervisor assesses the targets
+(CPA/TCPA, COLREGs rules 13-15) once, and a plan it starts is made on that same assessment. `step()`
+answers with nothing to do, a status to publish (`Report`) or a plan to start (`PlanJob`);
+`finished()` takes the plan's result back and returns what to publish, or None when the result is
+dropped.
+
+One plan at a time: while a job runs nothing else starts. Its deadline is the time budget plus
+a margin; past it a TIMEOUT is reported once, and the result, when it arrives late, is dropped and
+the situation planned afresh. After a NO_PATH the goal moves further along the route and the seed
+changes, so the retry is a different search, never the same one again.
+
+Not thread-safe: the caller serialises the calls (planner_node holds one lock around them).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+
+import numpy as np
+import shapely
+
+from garrt_enc.navigable_area import NavigableArea
+from garrt_planner.density.experience import ExperienceClass, experience_class
+from garrt_planner.density.grid import DensityGrid
+from garrt_planner.encounter.colregs import GIVE_WAY, Assessment, Encounter, assess, held_encounters
+from garrt_planner.encounter.kinematics import OwnShip, Vessel
+from garrt_planner.planning.planner import PlannerParameters, PlanningProblem, PlanResult, Status
+from garrt_planner.planning.replan_policy import ReplanParameters, ReplanPolicy, remaining_path_clear
+from garrt_planner.planning.route_goal import goal_on_route
+
+
+@dataclass(frozen=True)
+class SupervisorParameters:
+    assess_period_s: float = 1.0  # how often the traffic is assessed
+    goal_past_encounter_m: float = 1500.0  # the goal: this far along the route past the own ship at TCPA
+    deadline_margin_s: float = 0.5  # a plan not back within its time budget + this is a TIMEOUT
+    replan: ReplanParameters = ReplanParameters()
+
+
+@dataclass(frozen=True)
+class Picture:
+    """What the node knows at one assessment."""
+
+    own: OwnShip | None
+    time_s: float  # the time of the own ship's state; the targets are predicted to it
+    targets: list[Vessel] = field(default_factory=list)
+    area: NavigableArea | None = None
+    route: np.ndarray | None = None  # (k, 2) east/north of the nominal route
+    grids: Mapping[float, DensityGrid] = field(default_factory=dict)  # by draught class
+
+
+@dataclass(frozen=True)
+class Report:
+    """A status to publish without waypoints."""
+
+    status: Status
+    message: str
+
+
+@dataclass(frozen=True)
+class PlanJob:
+    """A plan to run: `plan(job.problem, job.params)`, its result handed back with `job_id`."""
+
+    job_id: int
+    problem: PlanningProblem
+    params: PlannerParameters
+    reason: str  # why it plans now
+    experience: ExperienceClass | None  # the density class it plans with (None: no grid at all)
+
+
+@dataclass
+class Counters:
+    assessments: int = 0
+    plans_started: int = 0
+    results_dropped: int = 0  # arrived after their TIMEOUT
+    timeouts: int = 0
+
+
+@dataclass
+class _Pending:
+    job_id: int
+    deadline_s: float  # on the caller's monotonic clock
+    time_s: float  # the picture's time
+    targets: list[Vessel]
+    timed_out: bool = False
+
+
+class Supervisor:
+    def __init__(self, planner: PlannerParameters, params: SupervisorParameters) -> None:
+        self.planner = planner
+        self.params = params
+        self.counters = Counters()
+        self._policy = ReplanPolicy(params.replan)
+        self._held: dict[int, Encounter] = {}  # give-way encounters by MMSI until the target is past
+        self._situation: str | None = None  # "give_way", "stand_on" or "no_risk" once planned for
+        self._failed_attempts = 0  # NO_PATH results in a row in this encounter
+        self._current_points: np.ndarray | None = None  # the last published plan's points
+        self._pending: _Pending | None = None
+        self._last_report: Report | None = None
+
+    # ---- settings ------------------------------------------------------------------------------
+    def configure(self, planner: PlannerParameters, params: SupervisorParameters) -> None:
+        """New settings. A change of the planner's settings plans the situation again; a change of
+        the supervisor's own (replanning tolerances, periods) applies from the next assessment."""
+        if planner != self.planner:
+            self.replan_now()
+        self.planner, self.params = planner, params
+        self._policy.params = params.replan
+
+    def replan_now(self) -> None:
+        """Plan the current situation again at the next assessment (new chart, route or settings)."""
+        self._situation = None
+        self._policy.forget()
+
+    @property
+    def busy(self) -> bool:
+        return self._pending is not None
+
+    # ---- the assessment ------------------------------------------------------------------------
+    def step(self, picture: Picture, clock_s: float) -> Report | PlanJob | None:
+        """One assessment at `clock_s` (a monotonic clock, for the plan's deadline)."""
+        if self._pending is not None:
+            return self._watch_deadline(clock_s)
+        own, area = picture.own, picture.area
+        if own is None:
+            return None
+        if area is None:
+            return self._report(Status.NO_CHART, "no navigable area received yet")
+        self.counters.assessments += 1
+        assessments = assess(own, picture.targets, self.planner.colregs, self._held)
+        self._held = held_encounters(assessments)
+        give_way = sorted((a for a in assessments if a.encounter in GIVE_WAY), key=lambda a: a.tcpa_s)
+        if give_way:
+            reason = self._replan_reason(picture, assessments, give_way)
+            if reason is None:
+                return None
+            # After a NO_PATH the goal moves further along the route (more room to return to it).
+            past = self.params.goal_past_encounter_m * (1 + self._failed_attempts)
+            ahead = own.speed * max(give_way[0].tcpa_s, 0.0) + past
+            situation = "give_way"
+        else:
+            situation = "stand_on" if any(a.at_risk for a in assessments) else "no_risk"
+            if situation == self._situation:
+                return None
+            reason, ahead = situation.replace("_", " "), math.inf  # the end of the route
+            self._policy.forget()
+            self._failed_attempts = 0
+        self._situation = situation
+        goal = _goal(area, picture.route, own, ahead)
+        if goal is None:
+            return self._report(
+                Status.GOAL_NOT_NAVIGABLE,
+                "no navigable goal on the nominal route ahead of the own ship"
+                if picture.route is not None
+                else "no nominal route (nominal_route_latlon or the nominal_route topic) to put the goal on",
+            )
+        return self._start(picture, assessments, goal, reason, clock_s)
+
+    def _replan_reason(
+        self, picture: Picture, assessments: list[Assessment], give_way: list[Assessment]
+    ) -> str | None:
+        reason = self._policy.reason(picture.time_s, [a.target for a in give_way])
+        if reason is None and self._current_points is not None:
+            if not remaining_path_clear(
+                picture.area, picture.own, picture.targets, assessments, self._current_points
+            ):
+                reason = "the current plan is no longer feasible"
+        return reason
+
+    def _start(
+        self,
+        picture: Picture,
+        assessments: list[Assessment],
+        goal: np.ndarray,
+        reason: str,
+        clock_s: float,
+    ) -> PlanJob:
+        experience = experience_class(picture.grids, picture.own.draught)
+        targets = [a.target for a in assessments]
+        problem = PlanningProblem(
+            picture.area,
+            picture.own,
+            (float(goal[0]), float(goal[1])),
+            targets,
+            None if experience is None else picture.grids[experience.min_draught_m],
+            nominal_route=None if picture.route is None else picture.route.tolist(),
+            assessments=assessments,
+        )
+        # Same inputs and seed give the same plan; a retry after NO_PATH draws other samples.
+        search = self.planner.search
+        params = dataclasses.replace(
+            self.planner, search=dataclasses.replace(search, seed=search.seed + self._failed_attempts)
+        )
+        budget = search.time_budget_s
+        deadline = clock_s + budget + self.params.deadline_margin_s if budget else math.inf
+        self.counters.plans_started += 1
+        job_id = self.counters.plans_started
+        self._pending = _Pending(job_id, deadline, picture.time_s, targets)
+        self._last_report = None
+        return PlanJob(job_id, problem, params, reason, experience)
+
+    def _watch_deadline(self, clock_s: float) -> Report | None:
+        pending = self._pending
+        if pending.timed_out or clock_s <= pending.deadline_s:
+            return None
+        pending.timed_out = True
+        self.counters.timeouts += 1
+        return self._report(Status.TIMEOUT, "planning did not finish before its deadline")
+
+    def _report(self, status: Status, message: str) -> Report | None:
+        """The report, or None when it is the one published last (no plan since)."""
+        report = Report(status, message)
+        if report == self._last_report:
+            return None
+        self._last_report = report
+        return report
+
+    # ---- results -------------------------------------------------------------------------------
+    def finished(self, job_id: int, result: PlanResult) -> PlanResult | None:
+        """Take a job's result; returns it to publish, or None when it is dropped (not the job
+        running, or late: its TIMEOUT was published)."""
+        pending = self._pending
+        if pending is None or pending.job_id != job_id:
+            return None
+        self._pending = None
+        if pending.timed_out:
+            self.counters.results_dropped += 1
+            self.replan_now()
+            return None
+        self._current_points = result.points
+        if result.status == Status.SUCCESS:
+            self._policy.planned(pending.time_s, pending.targets)
+        self._failed_attempts = self._failed_attempts + 1 if result.status == Status.NO_PATH else 0
+        return result
+
+    def abandon(self) -> None:
+        """Forget the running job (the node stops planning): its result will be dropped."""
+        self._pending = None
+        self.replan_now()
+
+
+def _goal(area: NavigableArea, route: np.ndarray | None, own: OwnShip, ahead_m: float) -> np.ndarray | None:
+    if route is not None:
+        return goal_on_route(route, own.position, ahead_m, lambda e, n: bool(area.contains(e, n)))
+    if not math.isfinite(ahead_m):
+        return None
+    return own.position + ahead_m * np.array([math.sin(own.course), math.cos(own.course)])
+
+
+def what_if_problem(
+    area: NavigableArea,
+    own: OwnShip,
+    goal: tuple[float, float],
+    targets: list[Vessel],
+    grids: Mapping[float, DensityGrid],
+) -> tuple[PlanningProblem, ExperienceClass | None]:
+    """A what-if request as a problem (a route searched even without risk), with the density class."""
+    experience = experience_class(grids, own.draught)
+    density = None if experience is None else grids[experience.min_draught_m]
+    return PlanningProblem(area, own, goal, targets, density, plan_without_risk=True), experience
+
+
+def independent_copy(area: NavigableArea) -> NavigableArea:
+    """The area with geometry of its own. Shapely's prepared geometry is not thread-safe: planning on
+    two threads at once needs one copy per thread, as preparing is a lazy cache inside GEOS."""
+    return dataclasses.replace(area, geometry=shapely.from_wkb(shapely.to_wkb(area.geometry)))

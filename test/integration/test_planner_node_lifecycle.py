@@ -1,0 +1,131 @@
+"""planner_node as a managed node (real processes, lifecycle_msgs services): every transition, what each
+state holds on the graph, and a bad parameter failing configure with its reason."""
+
+from __future__ import annotations
+
+import time
+
+import pytest
+from diagnostic_msgs.msg import DiagnosticArray
+from lifecycle_msgs.msg import Transition
+from lifecycle_msgs.srv import ChangeState, GetState
+from test_faults_planner import Traffic, load, start_nodes
+
+from garrt_msgs.msg import NavigableArea, WaypointSequence
+from ros_harness import set_parameters
+
+pytestmark = pytest.mark.integration
+QUIET_S = 2.0  # how long a node that must not plan is watched
+
+
+def lifecycle_state(probe) -> str:
+    return probe.call(GetState, "/planner_node/get_state", GetState.Request()).current_state.label
+
+
+def transition(probe, transition_id: int) -> bool:
+    request = ChangeState.Request(transition=Transition(id=transition_id))
+    return probe.call(ChangeState, "/planner_node/change_state", request).success
+
+
+def graph(probe) -> dict[str, int]:
+    node = probe.node
+    services = {name for name, _ in node.get_service_names_and_types()}
+    return {
+        "waypoints": node.count_publishers("/waypoints"),
+        "plan": node.count_publishers("/plan"),
+        "own_ship/state": node.count_subscribers("/own_ship/state"),
+        "ais/reports": node.count_subscribers("/ais/reports"),
+        "plan_path": int("/plan_path" in services),
+        "compute_evasive_path": int("/compute_evasive_path/_action/send_goal" in services),
+    }
+
+
+def wait_for_graph(probe, expected: dict[str, int]) -> None:
+    probe.spin_until(lambda: graph(probe) == expected, 15.0, f"the graph to show {expected}")
+
+
+# What each state holds: publishers from configure to cleanup, the rest only while active.
+ACTIVE = {"waypoints": 1, "plan": 1, "own_ship/state": 1, "ais/reports": 1, "plan_path": 1,
+          "compute_evasive_path": 1}  # fmt: skip
+INACTIVE = {**ACTIVE, "own_ship/state": 0, "ais/reports": 0, "plan_path": 0, "compute_evasive_path": 0}
+UNCONFIGURED = {**INACTIVE, "waypoints": 0, "plan": 0}
+
+
+def quiet(traffic: Traffic) -> None:
+    """Publish own ship and targets for QUIET_S: no plan may come."""
+    before = len(traffic.plans)
+    end = time.monotonic() + QUIET_S
+    while time.monotonic() < end:
+        traffic.step()
+    assert len(traffic.plans) == before, [p.message for p in traffic.plans[before:]]
+
+
+def success(plan: WaypointSequence) -> bool:
+    return plan.status == WaypointSequence.SUCCESS
+
+
+def test_every_lifecycle_transition(launch, probe):
+    scenario = load()
+    _, planner = start_nodes(launch, scenario, autostart=False)
+    area = probe.wait_for_message(NavigableArea, "navigable_area", timeout_s=60)
+    assert lifecycle_state(probe) == "unconfigured"
+    traffic = Traffic(probe, scenario, area)
+    wait_for_graph(probe, UNCONFIGURED)
+
+    assert transition(probe, Transition.TRANSITION_CONFIGURE) and lifecycle_state(probe) == "inactive"
+    wait_for_graph(probe, INACTIVE)
+    quiet(traffic)
+
+    assert transition(probe, Transition.TRANSITION_ACTIVATE) and lifecycle_state(probe) == "active"
+    wait_for_graph(probe, ACTIVE)
+    traffic.until(success)
+
+    assert transition(probe, Transition.TRANSITION_DEACTIVATE) and lifecycle_state(probe) == "inactive"
+    wait_for_graph(probe, INACTIVE)
+    quiet(traffic)
+
+    assert transition(probe, Transition.TRANSITION_ACTIVATE)
+    traffic.until(success, after_ns=traffic.now_ns())  # planning resumes
+
+    assert transition(probe, Transition.TRANSITION_DEACTIVATE)
+    assert transition(probe, Transition.TRANSITION_CLEANUP) and lifecycle_state(probe) == "unconfigured"
+    wait_for_graph(probe, UNCONFIGURED)
+
+    # Configured afresh (the chart and tracks were freed): it gets the latched chart again and plans.
+    assert transition(probe, Transition.TRANSITION_CONFIGURE)
+    assert transition(probe, Transition.TRANSITION_ACTIVATE)
+    traffic.until(success, after_ns=traffic.now_ns())
+
+    assert transition(probe, Transition.TRANSITION_ACTIVE_SHUTDOWN) and lifecycle_state(probe) == "finalized"
+    wait_for_graph(probe, UNCONFIGURED)
+    assert planner.alive, planner.output()
+
+
+def test_a_bad_parameter_fails_configure_with_the_reason_until_it_is_set_right(launch, probe):
+    scenario = load()
+    _, planner = start_nodes(launch, scenario, sampler="uniform", max_iterations=0)
+    statuses = probe.collect(DiagnosticArray, "/diagnostics")
+
+    def refused() -> bool:
+        return any(
+            "configure refused" in s.message
+            for m in statuses
+            for s in m.status
+            if s.hardware_id == "planner_node"
+        )
+
+    probe.spin_until(refused, 30.0, "planner_node to say why it does not configure")
+    message = next(s.message for m in statuses for s in m.status if "configure refused" in s.message)
+    assert "sampler must be one of triangulation, rejection; got 'uniform'" in message
+    assert "max_iterations" in message and "out of range" in message
+    assert lifecycle_state(probe) == "unconfigured"
+
+    assert set_parameters(probe, "planner_node", sampler="rejection")[0].successful
+    assert not transition(probe, Transition.TRANSITION_CONFIGURE)  # max_iterations is still refused
+    assert set_parameters(probe, "planner_node", max_iterations=3000)[0].successful
+    assert transition(probe, Transition.TRANSITION_CONFIGURE)
+    assert transition(probe, Transition.TRANSITION_ACTIVATE)
+    area = probe.wait_for_message(NavigableArea, "navigable_area", timeout_s=60)
+    plan = Traffic(probe, scenario, area).until(success)
+    assert plan.iterations <= 3000 and plan.encounter == WaypointSequence.HEAD_ON
+    assert planner.alive, planner.output()

@@ -1,0 +1,237 @@
+"""The planner node's decisions without ROS: one assessment per plan, the replanning parameters, the
+goal and seed after NO_PATH, one plan at a time, late results dropped, the density class."""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import numpy as np
+import pytest
+import shapely
+from planner_fixtures import channel_area, own_ship, params, target
+
+from garrt_planner.density.experience import experience_class
+from garrt_planner.density.grid import DensityGrid
+from garrt_planner.encounter.colregs import Encounter, assess
+from garrt_planner.planning import planner as planner_module
+from garrt_planner.planning.planner import PlanResult, Status, plan
+from garrt_planner.planning.replan_policy import ReplanParameters
+from garrt_planner.planning.supervisor import (
+    Picture,
+    PlanJob,
+    Report,
+    Supervisor,
+    SupervisorParameters,
+    independent_copy,
+    what_if_problem,
+)
+
+AREA = channel_area(island=False)  # 2 km wide, 12 km long, north-south
+ROUTE = np.array([[1000.0, 0.0], [1000.0, 11900.0]])
+OWN = own_ship(1000.0, 300.0, 0.0, 12.0)  # northbound at 12 kn
+HEAD_ON = target(1000.0, 6000.0, 180.0, 10.0, mmsi=7)  # southbound on the same line
+PAST_M = 1500.0
+
+
+def supervisor(**replan) -> Supervisor:
+    return Supervisor(
+        params(iterations=500, seed=5),
+        SupervisorParameters(goal_past_encounter_m=PAST_M, replan=ReplanParameters(**replan)),
+    )
+
+
+def picture(time_s: float = 0.0, targets=(HEAD_ON,), own=OWN, grids=None, area=AREA) -> Picture:
+    return Picture(own, time_s, list(targets), area, ROUTE, grids or {})
+
+
+def predicted(vessel, elapsed_s: float):
+    """The vessel dead-reckoned by `elapsed_s` (as the tracks predict it)."""
+    east, north = vessel.position_at(elapsed_s)
+    return dataclasses.replace(vessel, east=float(east), north=float(north))
+
+
+def succeed(sup: Supervisor, job: PlanJob) -> None:
+    assert sup.finished(job.job_id, PlanResult(Status.SUCCESS, "planned")) is not None
+
+
+def test_the_plan_is_made_on_the_supervisors_assessment(monkeypatch):
+    sup = supervisor()
+    job = sup.step(picture(), clock_s=0.0)
+    assert isinstance(job, PlanJob) and job.reason == "new encounter"
+    (assessment,) = job.problem.assessments
+    assert assessment.encounter == Encounter.HEAD_ON and assessment.target is HEAD_ON
+    assert job.problem.targets == [HEAD_ON]
+
+    def assessed_again(*args, **kwargs):
+        raise AssertionError("plan() assessed the targets again")
+
+    monkeypatch.setattr(planner_module, "assess", assessed_again)
+    result = plan(job.problem, job.params)
+    assert result.status == Status.SUCCESS and result.encounter == Encounter.HEAD_ON
+
+
+def test_plan_refuses_an_assessment_of_other_targets():
+    job = supervisor().step(picture(), clock_s=0.0)
+    other = target(1500.0, 8000.0, 180.0, 10.0, mmsi=8)
+    wrong = dataclasses.replace(job.problem, targets=[other])
+    assert plan(wrong, job.params).status == Status.INVALID_INPUT
+
+
+@pytest.mark.parametrize(("period_s", "replans"), [(10.0, True), (100.0, False)])
+def test_replan_period(period_s, replans):
+    sup = supervisor(period_s=period_s)
+    succeed(sup, sup.step(picture(0.0), clock_s=0.0))
+    assert sup.step(picture(5.0, [predicted(HEAD_ON, 5.0)]), clock_s=5.0) is None
+    later = sup.step(picture(15.0, [predicted(HEAD_ON, 15.0)]), clock_s=15.0)
+    assert isinstance(later, PlanJob) == replans
+    if replans:
+        assert "period" in later.reason
+
+
+@pytest.mark.parametrize(("tolerance_m", "replans"), [(200.0, True), (500.0, False)])
+def test_target_position_tolerance(tolerance_m, replans):
+    sup = supervisor(target_position_tolerance_m=tolerance_m)
+    succeed(sup, sup.step(picture(0.0), clock_s=0.0))
+    moved = predicted(HEAD_ON, 5.0)
+    moved = dataclasses.replace(moved, east=moved.east - 300.0)  # 300 m off its prediction
+    later = sup.step(picture(5.0, [moved]), clock_s=5.0)
+    assert isinstance(later, PlanJob) == replans
+    if replans:
+        assert "300 m from its predicted position" in later.reason
+
+
+@pytest.mark.parametrize(("tolerance_deg", "replans"), [(10.0, True), (30.0, False)])
+def test_target_course_tolerance(tolerance_deg, replans):
+    sup = supervisor(target_course_tolerance_deg=tolerance_deg)
+    succeed(sup, sup.step(picture(0.0), clock_s=0.0))
+    turned = dataclasses.replace(predicted(HEAD_ON, 5.0), course=math.radians(180.0 - 20.0))
+    later = sup.step(picture(5.0, [turned]), clock_s=5.0)
+    assert isinstance(later, PlanJob) == replans
+    if replans:
+        assert "changed course" in later.reason
+
+
+def test_after_no_path_the_goal_moves_along_the_route_and_the_seed_changes():
+    sup = supervisor()
+    (assessment,) = assess(OWN, [HEAD_ON])
+    ahead_at_tcpa = OWN.north + OWN.speed * assessment.tcpa_s  # the route runs north through the own ship
+    goals, seeds = [], []
+    for _ in range(3):
+        job = sup.step(picture(), clock_s=0.0)
+        goals.append(job.problem.goal[1])
+        seeds.append(job.params.search.seed)
+        sup.finished(job.job_id, PlanResult(Status.NO_PATH, "none"))
+    np.testing.assert_allclose(goals, ahead_at_tcpa + PAST_M * np.array([1, 2, 3]), atol=1e-6)
+    assert seeds == [5, 6, 7]
+    succeed(sup, sup.step(picture(), clock_s=0.0))  # a success ends the retries ...
+    sup.replan_now()
+    assert sup.step(picture(), clock_s=0.0).params.search.seed == 5  # ... and the seed is the user's again
+
+
+def test_one_plan_at_a_time_even_when_the_policy_would_replan():
+    sup = supervisor(period_s=1.0)
+    job = sup.step(picture(0.0), clock_s=0.0)
+    for t in (2.0, 4.0):  # the period has passed, but the first plan is still running
+        assert sup.step(picture(t, [predicted(HEAD_ON, t)]), clock_s=t * 0.1) is None
+    assert sup.busy
+    sup.finished(job.job_id, PlanResult(Status.NO_PATH, "none"))
+    retry = sup.step(picture(4.0, [predicted(HEAD_ON, 4.0)]), clock_s=0.5)
+    assert retry.params.search.seed == job.params.search.seed + 1  # the NO_PATH counted before the retry
+
+
+def test_a_result_after_its_timeout_is_dropped_and_the_situation_planned_afresh():
+    planner = params(iterations=500)
+    budgeted = dataclasses.replace(planner, search=dataclasses.replace(planner.search, time_budget_s=1.0))
+    sup = Supervisor(budgeted, SupervisorParameters(deadline_margin_s=0.5))
+    job = sup.step(picture(), clock_s=100.0)
+    assert sup.step(picture(), clock_s=101.4) is None  # within budget + margin
+    timeout = sup.step(picture(), clock_s=101.6)
+    assert isinstance(timeout, Report) and timeout.status == Status.TIMEOUT
+    assert sup.step(picture(), clock_s=102.0) is None  # reported once
+    assert sup.finished(job.job_id, PlanResult(Status.SUCCESS, "late")) is None
+    assert sup.counters.results_dropped == 1 and sup.counters.timeouts == 1
+    again = sup.step(picture(), clock_s=102.5)
+    assert isinstance(again, PlanJob) and again.job_id != job.job_id
+    assert sup.finished(again.job_id, PlanResult(Status.SUCCESS, "in time")).message == "in time"
+
+
+def test_a_result_of_an_abandoned_job_is_dropped():
+    sup = supervisor()
+    job = sup.step(picture(), clock_s=0.0)
+    sup.abandon()
+    assert sup.finished(job.job_id, PlanResult(Status.SUCCESS, "after deactivate")) is None
+    assert isinstance(sup.step(picture(), clock_s=0.0), PlanJob)
+
+
+def test_stand_on_and_no_risk_are_planned_once_per_situation():
+    sup = supervisor()
+    far = target(1900.0, 11000.0, 0.0, 5.0, mmsi=9)  # ahead, same way, slower: no risk within 1 nmi
+    job = sup.step(picture(targets=[far]), clock_s=0.0)
+    assert job.reason == "no risk" and job.problem.goal == (1000.0, 11900.0)  # the end of the route
+    sup.finished(job.job_id, PlanResult(Status.NO_RISK, "route"))
+    assert sup.step(picture(targets=[far]), clock_s=1.0) is None
+    from_port = target(0.0, 2000.0, 90.0, 12.0, mmsi=10)  # crossing from port, DCPA ~500 m: stand on
+    job = sup.step(picture(targets=[from_port]), clock_s=2.0)
+    assert job.reason == "stand on"
+
+
+def test_no_chart_is_reported_once():
+    sup = supervisor()
+    first = sup.step(picture(area=None), clock_s=0.0)
+    assert isinstance(first, Report) and first.status == Status.NO_CHART
+    assert sup.step(picture(area=None), clock_s=1.0) is None
+    assert isinstance(sup.step(picture(), clock_s=2.0), PlanJob)
+
+
+def test_a_planner_setting_replans_a_replanning_setting_does_not():
+    sup = supervisor()
+    succeed(sup, sup.step(picture(0.0), clock_s=0.0))
+    sup.configure(sup.planner, dataclasses.replace(sup.params, replan=ReplanParameters(period_s=50.0)))
+    assert sup.step(picture(5.0, [predicted(HEAD_ON, 5.0)]), clock_s=5.0) is None
+    sup.configure(dataclasses.replace(sup.planner, w1=3.0), sup.params)
+    job = sup.step(picture(6.0, [predicted(HEAD_ON, 6.0)]), clock_s=6.0)
+    assert isinstance(job, PlanJob) and job.params.w1 == 3.0
+
+
+def grid(min_draught_m: float) -> DensityGrid:
+    return DensityGrid(55.5, 10.5, 0.0, 0.0, 100.0, np.ones((3, 3)), 100.0, 100.0, min_draught_m, 10)
+
+
+@pytest.mark.parametrize(
+    ("classes", "own_draught", "chosen", "deep_enough"),
+    [
+        # N_D: vessels at least as deep as the own ship, so the shallowest class at or above it
+        ((3.0, 6.0, 9.0, 12.0), 9.5, 12.0, True),
+        ((3.0, 6.0, 9.0, 12.0), 9.0, 9.0, True),
+        ((3.0, 6.0, 9.0, 12.0), 2.0, 3.0, True),
+        # none that deep: the deepest there is, said so
+        ((3.0, 6.0), 9.5, 6.0, False),
+        ((0.0,), 9.5, 0.0, False),
+    ],
+)
+def test_the_density_class_is_the_shallowest_at_or_above_the_own_draught(
+    classes, own_draught, chosen, deep_enough
+):
+    choice = experience_class(classes, own_draught)
+    assert (choice.min_draught_m, choice.deep_enough) == (chosen, deep_enough)
+    assert ("includes shallower vessels" in choice.describe()) != deep_enough
+    grids = {d: grid(d) for d in classes}
+    own = dataclasses.replace(OWN, draught=own_draught)
+    job = supervisor().step(picture(own=own, grids=grids), clock_s=0.0)
+    assert job.experience == choice and job.problem.density is grids[chosen]
+    problem, what_if_choice = what_if_problem(AREA, own, (1000.0, 9000.0), [], grids)
+    assert problem.density is grids[chosen] and what_if_choice == choice and problem.plan_without_risk
+
+
+def test_without_grids_there_is_no_density_class():
+    assert experience_class([], 9.0) is None
+    job = supervisor().step(picture(grids={}), clock_s=0.0)
+    assert job.experience is None and job.problem.density is None
+
+
+def test_the_what_if_area_has_geometry_of_its_own():
+    copy = independent_copy(AREA)
+    assert copy.geometry is not AREA.geometry and shapely.equals(copy.geometry, AREA.geometry)
+    assert shapely.is_prepared(copy.geometry) and copy.draught_m == AREA.draught_m
+    assert np.array_equal(copy.triangles, AREA.triangles)
