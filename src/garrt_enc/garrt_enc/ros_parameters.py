@@ -7,6 +7,7 @@ Values are checked before they are set (finite, within range, one of the choices
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
@@ -25,7 +26,8 @@ INT64 = 2**63
 @dataclass(frozen=True)
 class ParameterSpec:
     """One parameter: its default (which fixes its type), what it means, and optionally a range (for
-    numbers), the values allowed (for strings) and whether it may change after start-up.
+    numbers), the values allowed (for strings), a `check(value) -> reason or None` for what a range
+    cannot say, and whether it may change after start-up.
 
     An empty-list default says nothing about the element type: give `array_type` for those.
     """
@@ -37,6 +39,7 @@ class ParameterSpec:
     maximum: float | None = None
     array_type: Parameter.Type | None = None
     choices: tuple[str, ...] | None = None
+    check: Callable[[Any], str | None] | None = None
     read_only: bool = False
 
 
@@ -111,7 +114,7 @@ def problem(spec: ParameterSpec, value: Any) -> str | None:
             spec.maximum is not None and item > spec.maximum
         ):
             return f"{spec.name} must be in [{spec.minimum}, {spec.maximum}], got {item}"
-    return None
+    return None if spec.check is None else spec.check(value)
 
 
 def parameter_problems(node: Node, specs: list[ParameterSpec]) -> list[str]:

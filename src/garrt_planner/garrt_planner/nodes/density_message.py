@@ -5,10 +5,12 @@ from __future__ import annotations
 import numpy as np
 from nav_msgs.msg import OccupancyGrid
 
+from garrt_enc.area_message import MAX_COORDINATE_M
 from garrt_msgs.msg import DensityGrid as DensityGridMsg
 from garrt_planner.density.grid import DensityGrid
 
 MIN_RESOLUTION_M, MAX_RESOLUTION_M = 1.0, 5000.0  # the range of density_node's resolution_m parameter
+MAX_DRAUGHT_M = 30.0  # deeper than any ship afloat: a class beyond it is garbage
 
 
 def to_message(grid: DensityGrid, stamp=None) -> DensityGridMsg:
@@ -33,9 +35,20 @@ def from_message(msg: DensityGridMsg) -> DensityGrid:
         raise ValueError(f"DensityGrid holds {values.size} values for {msg.rows} x {msg.cols} cells")
     if not np.isfinite(values).all():
         raise ValueError("DensityGrid values hold NaN or infinity")
+    if values.size and not (values.min() >= 0.0 and values.max() <= 1.0):
+        raise ValueError("DensityGrid values must be F in [0, 1] (the density over its maximum)")
     placement = (msg.north0, msg.east0, msg.bandwidth_north, msg.bandwidth_east, msg.min_draught)
     if not np.isfinite(placement).all():
         raise ValueError("DensityGrid north0, east0, bandwidths or min_draught is NaN or infinite")
+    if max(abs(msg.north0), abs(msg.east0)) > MAX_COORDINATE_M or not 0.0 <= msg.min_draught <= MAX_DRAUGHT_M:
+        raise ValueError(
+            f"DensityGrid corner ({msg.north0:g}, {msg.east0:g}) must lie within {MAX_COORDINATE_M:g} m of "
+            f"its origin and min_draught ({msg.min_draught:g}) in [0, {MAX_DRAUGHT_M:g}] m"
+        )
+    if not (-90.0 <= msg.origin_latitude <= 90.0 and -180.0 <= msg.origin_longitude <= 180.0):
+        raise ValueError(
+            f"DensityGrid origin ({msg.origin_latitude}, {msg.origin_longitude}) is not a position"
+        )
     # Edge costs sample every half cell: a finer grid than density_node ever makes would stall planning.
     if not MIN_RESOLUTION_M <= msg.resolution <= MAX_RESOLUTION_M:
         raise ValueError(

@@ -426,8 +426,8 @@ class PlannerNode(LifecycleNode):
     def _route(self) -> np.ndarray | None:
         if self._route_msg is not None:
             return self._route_msg
-        latlon = np.asarray(self._values["nominal_route_latlon"], float)
-        if self._area is None or len(latlon) < 4 or len(latlon) % 2 or not np.isfinite(latlon).all():
+        latlon = np.asarray(self._values["nominal_route_latlon"], float)  # checked as it was set
+        if self._area is None or len(latlon) == 0:
             return None
         east, north = self._area.frame.to_local(latlon[1::2], latlon[0::2])
         return np.column_stack([east, north])

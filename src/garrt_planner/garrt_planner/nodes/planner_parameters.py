@@ -3,7 +3,7 @@ core settings they make.
 
 Every default comes from the core's own parameter classes (PlannerParameters, SearchParameters,
 ColregsParameters, SupervisorParameters, ReplanParameters), so the node and `garrt plan` agree.
-`RUN_TIME` names what a running node applies at once; the rest are read-only (fixed at start-up).
+A running node applies a change at once, except where a parameter is read-only (fixed at start-up).
 """
 
 from __future__ import annotations
@@ -26,6 +26,19 @@ COLREGS = PLANNER.colregs
 SUPERVISOR = SupervisorParameters()
 REPLAN = SUPERVISOR.replan
 DURABILITIES = ("transient_local", "volatile")
+
+
+def _route_problem(latlon: list[float]) -> str | None:
+    if not latlon:
+        return None  # no route: the route comes on the nominal_route topic
+    if len(latlon) < 4 or len(latlon) % 2:
+        return f"nominal_route_latlon needs [lat0, lon0, lat1, lon1, ...] of 2 points or more, got {len(latlon)} values"
+    if not all(-90.0 <= lat <= 90.0 for lat in latlon[0::2]) or not all(
+        -180.0 <= lon <= 180.0 for lon in latlon[1::2]
+    ):
+        return "nominal_route_latlon: latitudes must be in [-90, 90] and longitudes in [-180, 180] deg"
+    return None
+
 
 PARAMETERS = [
     # own ship particulars (a VesselState's own length/draught win when it carries them)
@@ -140,6 +153,7 @@ PARAMETERS = [
         [],
         "nominal route [lat0, lon0, lat1, lon1, ...], deg",
         array_type=Parameter.Type.DOUBLE_ARRAY,
+        check=_route_problem,
     ),
     ParameterSpec(
         "nominal_route_durability",
@@ -149,7 +163,12 @@ PARAMETERS = [
         choices=DURABILITIES,
         read_only=True,
     ),
-    ParameterSpec("frame_id", "map", "frame of the plans, markers and Path published (x = east, y = north)"),
+    ParameterSpec(
+        "frame_id",
+        "map",
+        "frame of the plans, markers and Path published (x = east, y = north)",
+        check=lambda name: None if name.strip() else "frame_id must name a frame, got an empty name",
+    ),
     ParameterSpec(
         "use_density_service", True, "ask density_node's get_density_grid when no grid was received"
     ),
