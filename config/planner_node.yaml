@@ -1,5 +1,5 @@
 # planner_node for the node suite: the own ship and route of config/demo.yaml.
-# Parameters: garrt_planner/planner_node.py PARAMETERS.
+# Parameters: garrt_planner/nodes/planner_parameters.py PARAMETERS.
 planner_node:
   ros__parameters:
     own_length_m: 150.0

@@ -156,12 +156,14 @@ def test_a_result_after_its_timeout_is_dropped_and_the_situation_planned_afresh(
     assert sup.finished(again.job_id, PlanResult(Status.SUCCESS, "in time")).message == "in time"
 
 
-def test_a_result_of_an_abandoned_job_is_dropped():
+def test_a_result_of_an_abandoned_job_is_dropped_and_nothing_starts_before_it_is_back():
     sup = supervisor()
     job = sup.step(picture(), clock_s=0.0)
-    sup.abandon()
+    sup.abandon()  # the node deactivated
+    assert sup.step(picture(), clock_s=1.0) is None  # the job still plans on the chart: wait for it
     assert sup.finished(job.job_id, PlanResult(Status.SUCCESS, "after deactivate")) is None
-    assert isinstance(sup.step(picture(), clock_s=0.0), PlanJob)
+    assert sup.counters.results_dropped == 1 and sup.counters.timeouts == 0
+    assert isinstance(sup.step(picture(), clock_s=2.0), PlanJob)
 
 
 def test_stand_on_and_no_risk_are_planned_once_per_situation():
@@ -184,14 +186,18 @@ def test_no_chart_is_reported_once():
     assert isinstance(sup.step(picture(), clock_s=2.0), PlanJob)
 
 
-def test_a_planner_setting_replans_a_replanning_setting_does_not():
+def test_a_new_replanning_setting_applies_without_replanning_a_new_planner_setting_replans():
     sup = supervisor()
     succeed(sup, sup.step(picture(0.0), clock_s=0.0))
     sup.configure(sup.planner, dataclasses.replace(sup.params, replan=ReplanParameters(period_s=50.0)))
-    assert sup.step(picture(5.0, [predicted(HEAD_ON, 5.0)]), clock_s=5.0) is None
+    assert sup.step(picture(5.0, [predicted(HEAD_ON, 5.0)]), clock_s=5.0) is None  # not forced
+    sup.configure(sup.planner, dataclasses.replace(sup.params, replan=ReplanParameters(period_s=4.0)))
+    job = sup.step(picture(5.0, [predicted(HEAD_ON, 5.0)]), clock_s=5.0)
+    assert "period of 4 s" in job.reason  # the new period applies at the next assessment
+    succeed(sup, job)
     sup.configure(dataclasses.replace(sup.planner, w1=3.0), sup.params)
     job = sup.step(picture(6.0, [predicted(HEAD_ON, 6.0)]), clock_s=6.0)
-    assert isinstance(job, PlanJob) and job.params.w1 == 3.0
+    assert job.reason == "new encounter" and job.params.w1 == 3.0
 
 
 def grid(min_draught_m: float) -> DensityGrid:

@@ -8,8 +8,9 @@ answers with nothing to do, a status to publish (`Report`) or a plan to start (`
 `finished()` takes the plan's result back and returns what to publish, or None when the result is
 dropped.
 
-One plan at a time: while a job runs nothing else starts. Its deadline is the time budget plus
-a margin; past it a TIMEOUT is reported once, and the result, when it arrives late, is dropped and
+One plan at a time: while a job runs nothing else starts (also because shapely's prepared geometry
+of the chart must not be used on two threads at once). Its deadline is the time budget plus a
+margin; past it a TIMEOUT is reported once, and the result, when it arrives late, is dropped and
 the situation planned afresh. After a NO_PATH the goal moves further along the route and the seed
 changes, so the retry is a different search, never the same one again.
 
@@ -79,7 +80,7 @@ class PlanJob:
 class Counters:
     assessments: int = 0
     plans_started: int = 0
-    results_dropped: int = 0  # arrived after their TIMEOUT
+    results_dropped: int = 0  # arrived after their TIMEOUT, or after the node stopped planning
     timeouts: int = 0
 
 
@@ -90,6 +91,7 @@ class _Pending:
     time_s: float  # the picture's time
     targets: list[Vessel]
     timed_out: bool = False
+    unwanted: bool = False  # its result is to be dropped (timed out, or the node stopped planning)
 
 
 class Supervisor:
@@ -208,9 +210,9 @@ class Supervisor:
 
     def _watch_deadline(self, clock_s: float) -> Report | None:
         pending = self._pending
-        if pending.timed_out or clock_s <= pending.deadline_s:
+        if pending.unwanted or clock_s <= pending.deadline_s:
             return None
-        pending.timed_out = True
+        pending.timed_out = pending.unwanted = True
         self.counters.timeouts += 1
         return self._report(Status.TIMEOUT, "planning did not finish before its deadline")
 
@@ -225,12 +227,12 @@ class Supervisor:
     # ---- results -------------------------------------------------------------------------------
     def finished(self, job_id: int, result: PlanResult) -> PlanResult | None:
         """Take a job's result; returns it to publish, or None when it is dropped (not the job
-        running, or late: its TIMEOUT was published)."""
+        running; late, its TIMEOUT published; or the node stopped planning meanwhile)."""
         pending = self._pending
         if pending is None or pending.job_id != job_id:
             return None
         self._pending = None
-        if pending.timed_out:
+        if pending.unwanted:
             self.counters.results_dropped += 1
             self.replan_now()
             return None
@@ -241,8 +243,10 @@ class Supervisor:
         return result
 
     def abandon(self) -> None:
-        """Forget the running job (the node stops planning): its result will be dropped."""
-        self._pending = None
+        """The node stops planning: the running job's result will be dropped. Until it is back
+        nothing else starts, as that job still plans on the chart's geometry."""
+        if self._pending is not None:
+            self._pending.unwanted = True
         self.replan_now()
 
 
