@@ -103,29 +103,29 @@ def test_every_lifecycle_transition(launch, probe):
 
 def test_a_bad_parameter_fails_configure_with_the_reason_until_it_is_set_right(launch, probe):
     scenario = load()
-    _, planner = start_nodes(launch, scenario, sampler="uniform", max_iterations=0)
+    _, planner = start_nodes(launch, scenario, sampler="uniform")
     statuses = probe.collect(DiagnosticArray, "/diagnostics")
 
     def refused() -> bool:
-        return any(
-            "configure refused" in s.message
-            for m in statuses
-            for s in m.status
-            if s.hardware_id == "planner_node"
-        )
+        return any("configure failed" in s.message for m in statuses for s in m.status)
 
     probe.spin_until(refused, 30.0, "planner_node to say why it does not configure")
-    message = next(s.message for m in statuses for s in m.status if "configure refused" in s.message)
+    message = next(s.message for m in statuses for s in m.status if "configure failed" in s.message)
     assert "sampler must be one of triangulation, rejection; got 'uniform'" in message
-    assert "max_iterations" in message and "out of range" in message
     assert lifecycle_state(probe) == "unconfigured"
 
     assert set_parameters(probe, "planner_node", sampler="rejection")[0].successful
-    assert not transition(probe, Transition.TRANSITION_CONFIGURE)  # max_iterations is still refused
-    assert set_parameters(probe, "planner_node", max_iterations=3000)[0].successful
     assert transition(probe, Transition.TRANSITION_CONFIGURE)
     assert transition(probe, Transition.TRANSITION_ACTIVATE)
     area = probe.wait_for_message(NavigableArea, "navigable_area", timeout_s=60)
     plan = Traffic(probe, scenario, area).until(success)
-    assert plan.iterations <= 3000 and plan.encounter == WaypointSequence.HEAD_ON
+    assert plan.encounter == WaypointSequence.HEAD_ON
     assert planner.alive, planner.output()
+
+
+@pytest.mark.parametrize(("name", "value"), [("max_iterations", 0), ("w1", 1), ("time_budget_s", 100.0)])
+def test_a_start_up_value_of_the_wrong_type_or_range_ends_the_process_with_the_reason(launch, name, value):
+    planner = launch("garrt_planner", "planner_node", parameters={name: value})
+    assert planner.process.wait(timeout=30) == 2
+    output = planner.output()
+    assert "error: " in output and name in output, output

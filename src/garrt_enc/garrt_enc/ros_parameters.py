@@ -1,35 +1,37 @@
-"""Declaring node parameters with descriptors from one table, and reading them back.
+"""Declaring node parameters with descriptors from one table, checking and reading them back.
 
-Values are checked before they are set (finite, within range, one of the choices), so a bad
-`set_parameters` call is refused with a reason instead of reaching the node's logic.
+Each parameter has a type (fixed by its default), and optionally a range, a set of choices, allowed
+list lengths or read-only. rclpy refuses a wrong type, an out-of-range scalar and a read-only change
+with a reason; `check_values` adds the rest (finite numbers, every element of a list, choices,
+lengths), both for a run-time `set_parameters` and for the values a node starts with.
 """
 
 from __future__ import annotations
 
+import array
 import math
 from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
 from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor, SetParametersResult
-from rclpy.exceptions import (
-    InvalidParameterTypeException,
-    InvalidParameterValueException,
-    ParameterUninitializedException,
-)
+from rclpy.exceptions import ParameterUninitializedException
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 
-INT64 = 2**63
+INT64_MAX = 2**63 - 1
 
 
 @dataclass(frozen=True)
 class ParameterSpec:
-    """One parameter: its default (which fixes its type), what it means, and optionally a range (for
-    numbers), the values allowed (for strings), a `check(value) -> reason or None` for what a range
-    cannot say, and whether it may change after start-up.
+    """One parameter: its default (which fixes its type), what it means, and what it may hold.
 
-    An empty-list default says nothing about the element type: give `array_type` for those.
+    `minimum`/`maximum` bound a number or every element of a number list; `choices` are the values a
+    string (or every element of a string list) may take; `sizes` the lengths a list may have. An
+    empty-list default says nothing about the element type: give `array_type` for those.
+    `read_only` parameters are set at start-up only (a run-time change is refused). Numbers must be
+    finite, except NaN where the default is NaN (it means "not set"). `check(value)` returns why a
+    value is not allowed, for what the rest cannot say (e.g. a list of latitude/longitude pairs).
     """
 
     name: str
@@ -38,56 +40,50 @@ class ParameterSpec:
     minimum: float | None = None
     maximum: float | None = None
     array_type: Parameter.Type | None = None
-    choices: tuple[str, ...] | None = None
-    check: Callable[[Any], str | None] | None = None
+    choices: tuple = ()
+    sizes: tuple[int, ...] = ()
     read_only: bool = False
+    check: Callable[[Any], str | None] | None = None
 
 
 def _descriptor(spec: ParameterSpec) -> ParameterDescriptor:
     descriptor = ParameterDescriptor(description=spec.description, read_only=spec.read_only)
-    if spec.minimum is not None or spec.maximum is not None:
-        if isinstance(spec.default, int) and not isinstance(spec.default, bool):
-            descriptor.integer_range = [
-                IntegerRange(
-                    from_value=-INT64 if spec.minimum is None else int(spec.minimum),
-                    to_value=INT64 - 1 if spec.maximum is None else int(spec.maximum),
-                    step=1,
-                )
-            ]
-        else:
-            descriptor.floating_point_range = [
-                FloatingPointRange(
-                    from_value=-math.inf if spec.minimum is None else float(spec.minimum),
-                    to_value=math.inf if spec.maximum is None else float(spec.maximum),
-                )
-            ]
-    if spec.choices is not None:
-        descriptor.additional_constraints = f"one of: {', '.join(spec.choices)}"
+    constraints = []
+    if spec.choices:
+        constraints.append(f"one of {', '.join(map(str, spec.choices))}")
+    if spec.sizes:
+        constraints.append(f"{' or '.join(map(str, spec.sizes))} values")
+    descriptor.additional_constraints = "; ".join(constraints)
+    if spec.minimum is None and spec.maximum is None:
+        return descriptor
+    if isinstance(spec.default, bool) or not isinstance(spec.default, int | float) or _means_unset(spec):
+        # lists (every element) and NaN-means-unset numbers (rclpy refuses NaN with a range): the
+        # range is checked by check_values
+        descriptor.additional_constraints = "; ".join([*constraints, f"in [{spec.minimum}, {spec.maximum}]"])
+        return descriptor
+    if isinstance(spec.default, int):
+        descriptor.integer_range = [
+            IntegerRange(
+                from_value=-INT64_MAX if spec.minimum is None else int(spec.minimum),
+                to_value=INT64_MAX if spec.maximum is None else int(spec.maximum),
+            )
+        ]
+    else:
+        descriptor.floating_point_range = [
+            FloatingPointRange(
+                from_value=-math.inf if spec.minimum is None else float(spec.minimum),
+                to_value=math.inf if spec.maximum is None else float(spec.maximum),
+            )
+        ]
     return descriptor
 
 
-def declare_parameters(node: Node, specs: list[ParameterSpec], strict: bool = True) -> dict[str, str]:
-    """Declare every parameter with its descriptor; every later change is checked (`problem`).
-
-    A value given at start-up that rclpy refuses (wrong type, out of range) raises ValueError with the
-    reason; with `strict=False` (a managed node, whose configure then fails) that parameter keeps its
-    default and the reason is returned instead, by parameter name.
-    """
-    refused = {}
+def declare_parameters(node: Node, specs: list[ParameterSpec]) -> None:
     for spec in specs:
-        descriptor = _descriptor(spec)
         empty_list = isinstance(spec.default, list) and not spec.default
-        default = spec.array_type if empty_list else spec.default
-        try:
-            node.declare_parameter(spec.name, default, descriptor)
-        except (InvalidParameterTypeException, InvalidParameterValueException) as error:
-            if strict:
-                raise ValueError(f"parameter {spec.name}: {error}") from error
-            node.declare_parameter(spec.name, default, descriptor, ignore_override=True)
-            refused[spec.name] = str(error)
+        node.declare_parameter(spec.name, spec.array_type if empty_list else spec.default, _descriptor(spec))
     by_name = {spec.name: spec for spec in specs}
-    node.add_on_set_parameters_callback(lambda params: _check(params, by_name))
-    return refused
+    node.add_on_set_parameters_callback(lambda params: _on_set(params, by_name))
 
 
 def parameter_values(node: Node, specs: list[ParameterSpec]) -> dict[str, Any]:
@@ -101,32 +97,47 @@ def parameter_values(node: Node, specs: list[ParameterSpec]) -> dict[str, Any]:
     return values
 
 
-def problem(spec: ParameterSpec, value: Any) -> str | None:
-    """Why `value` is not allowed for the parameter (not finite, out of range, not a choice), or None."""
-    if spec.choices is not None and value not in spec.choices:
-        return f"{spec.name} must be one of {', '.join(spec.choices)}; got {value!r}"
-    for item in value if isinstance(value, (list, tuple)) else [value]:
-        if isinstance(item, bool) or not isinstance(item, (int, float)):
+def check_values(values: dict[str, Any], specs: list[ParameterSpec]) -> str | None:
+    """Why the first of these values is not allowed by its spec, or None when all are."""
+    by_name = {spec.name: spec for spec in specs}
+    for name, value in values.items():
+        spec = by_name.get(name)
+        if spec is not None:
+            reason = _check(spec, value)
+            if reason:
+                return reason
+    return None
+
+
+def _check(spec: ParameterSpec, value: Any) -> str | None:
+    is_list = isinstance(value, list | tuple | array.array)  # rclpy gives number arrays as array.array
+    elements = list(value) if is_list else [value]
+    if is_list and spec.sizes and len(elements) not in spec.sizes:
+        sizes = " or ".join(map(str, spec.sizes))
+        return f"{spec.name} needs {sizes} values, got {len(elements)}: {list(elements)}"
+    for element in elements:
+        if isinstance(element, float) and not math.isfinite(element):
+            if not (math.isnan(element) and _means_unset(spec)):
+                return f"{spec.name} must be finite, got {element}"
             continue
-        if isinstance(item, float) and not math.isfinite(item):
-            return f"{spec.name} must be finite, got {item}"
-        if (spec.minimum is not None and item < spec.minimum) or (
-            spec.maximum is not None and item > spec.maximum
-        ):
-            return f"{spec.name} must be in [{spec.minimum}, {spec.maximum}], got {item}"
-    return None if spec.check is None else spec.check(value)
+        if isinstance(element, int | float) and not isinstance(element, bool):
+            if (spec.minimum is not None and element < spec.minimum) or (
+                spec.maximum is not None and element > spec.maximum
+            ):
+                return f"{spec.name} must be in [{spec.minimum}, {spec.maximum}], got {element}"
+        if spec.choices and element not in spec.choices:
+            return f"{spec.name} must be one of {', '.join(map(str, spec.choices))}; got {element!r}"
+    return None if spec.check is None else spec.check(list(elements) if is_list else value)
 
 
-def parameter_problems(node: Node, specs: list[ParameterSpec]) -> list[str]:
-    """What is wrong with the parameters' current values (e.g. those given at start-up)."""
-    values = parameter_values(node, specs)
-    return [reason for spec in specs if (reason := problem(spec, values[spec.name])) is not None]
+def _means_unset(spec: ParameterSpec) -> bool:
+    return isinstance(spec.default, float) and math.isnan(spec.default)
 
 
-def _check(params: list[Parameter], specs: dict[str, ParameterSpec]) -> SetParametersResult:
+def _on_set(params: list[Parameter], specs: dict[str, ParameterSpec]) -> SetParametersResult:
     for param in params:
         spec = specs.get(param.name)
-        reason = None if spec is None else problem(spec, param.value)
-        if reason is not None:
+        reason = spec and _check(spec, param.value)
+        if reason:
             return SetParametersResult(successful=False, reason=reason)
     return SetParametersResult(successful=True)

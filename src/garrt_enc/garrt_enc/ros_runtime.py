@@ -7,9 +7,11 @@ set"); turning SIGTERM into KeyboardInterrupt and spinning in short `spin_once` 
 from __future__ import annotations
 
 import signal
+import sys
 from collections.abc import Callable
 
 import rclpy
+from rclpy.exceptions import ParameterException
 from rclpy.executors import Executor, MultiThreadedExecutor
 from rclpy.node import Node
 from rclpy.signals import SignalHandlerOptions
@@ -25,12 +27,16 @@ def run_node(
     executor: Executor | None = None,
     threads: int = 2,
 ) -> int:
-    """Create the node, spin it until interrupted, then destroy it and shut rclpy down. Without an
-    executor it spins on a MultiThreadedExecutor of `threads` threads."""
+    """Create the node, spin it until interrupted, then destroy it and shut rclpy down.
+
+    Without an executor it spins on a MultiThreadedExecutor of `threads` threads. A parameter given
+    at start-up with the wrong type or out of its range ends the process with exit code 2 and a
+    one-line reason."""
     rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.SIGINT)
     signal.signal(signal.SIGTERM, _raise_keyboard_interrupt)
     executor = executor or MultiThreadedExecutor(num_threads=threads)
     node = None
+    code = 0
     try:
         node = make_node()
         executor.add_node(node)
@@ -38,6 +44,9 @@ def run_node(
             executor.spin_once(timeout_sec=0.2)
     except KeyboardInterrupt:
         pass
+    except ParameterException as error:
+        print(f"error: {error}", file=sys.stderr, flush=True)
+        code = 2
     finally:
         signal.signal(signal.SIGTERM, signal.SIG_DFL)
         executor.shutdown(timeout_sec=1.0)
@@ -45,4 +54,4 @@ def run_node(
             node.destroy_node()
         if rclpy.ok():
             rclpy.shutdown()
-    return 0
+    return code

@@ -1,7 +1,8 @@
 """planner_node: watches the own ship and the traffic, and plans an evasive path when it must give way.
 
 A managed (lifecycle) node. configure: read and check every parameter (a bad one fails the transition
-with the reason on /diagnostics), make the publishers and the planning worker; activate: subscribe,
+with the reason on /diagnostics; one rclpy refuses, of the wrong type or out of range, ends the
+process at start-up with exit code 2 and the reason), make the publishers and the planning worker; activate: subscribe,
 serve and assess; deactivate: stop subscribing, serving and assessing (a plan still running is
 dropped); cleanup: free the worker, the chart, the grids and the tracks. With `autostart` (the
 default) it configures and activates itself; a lifecycle manager starts it with `autostart:=false`.
@@ -44,7 +45,7 @@ from visualization_msgs.msg import MarkerArray
 
 from garrt_enc.area_message import from_message as area_from_message
 from garrt_enc.navigable_area import NavigableArea
-from garrt_enc.ros_parameters import declare_parameters, parameter_problems, parameter_values
+from garrt_enc.ros_parameters import check_values, declare_parameters, parameter_values
 from garrt_enc.ros_runtime import run_node
 from garrt_enc.ros_status import NodeStatus
 from garrt_msgs.action import ComputeEvasivePath
@@ -126,7 +127,7 @@ def _logged(transition):
 class PlannerNode(LifecycleNode):
     def __init__(self) -> None:
         super().__init__("planner_node")
-        self._refused_at_start = declare_parameters(self, PARAMETERS, strict=False)
+        declare_parameters(self, PARAMETERS)
         self._status = NodeStatus(self, "planner_node: evasive planning")
         self._lock = threading.Lock()  # guards the state below against the callbacks' threads
         self._values: dict = parameter_values(self, PARAMETERS)
@@ -157,11 +158,11 @@ class PlannerNode(LifecycleNode):
     # ---- lifecycle -----------------------------------------------------------------------------
     @_logged
     def on_configure(self, state: LifecycleState) -> TransitionCallbackReturn:
-        problems = [*self._refused_at_start.values(), *parameter_problems(self, PARAMETERS)]
-        if problems:
-            self._status.error(f"configure refused: {'; '.join(problems)}")
-            return FAILURE
         values = parameter_values(self, PARAMETERS)
+        reason = check_values(values, PARAMETERS)  # what rclpy did not check at start-up
+        if reason:
+            self._status.error(f"configure failed: {reason}")
+            return FAILURE
         with self._lock:
             self._values = values
             self._supervisor = Supervisor(planner_parameters(values), supervisor_parameters(values))
@@ -285,8 +286,6 @@ class PlannerNode(LifecycleNode):
     # ---- parameters ----------------------------------------------------------------------------
     def _on_parameters_set(self, params: list[Parameter]) -> None:
         names = {p.name for p in params}
-        for name in names:
-            self._refused_at_start.pop(name, None)  # a value set since start-up replaces the refused one
         values = parameter_values(self, PARAMETERS)
         with self._lock:
             self._values = values

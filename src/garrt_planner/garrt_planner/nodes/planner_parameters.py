@@ -28,7 +28,7 @@ REPLAN = SUPERVISOR.replan
 DURABILITIES = ("transient_local", "volatile")
 
 
-def _route_problem(latlon: list[float]) -> str | None:
+def _route_problem(latlon: list) -> str | None:
     if not latlon:
         return None  # no route: the route comes on the nominal_route topic
     if len(latlon) < 4 or len(latlon) % 2:
