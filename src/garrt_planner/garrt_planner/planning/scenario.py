@@ -77,13 +77,13 @@ _SCHEMA: dict[str, dict[str, tuple[str, bool]]] = {
 }
 _TOP = {"name", "chart", "density", "own_ship", "goal", "nominal_route", "targets", "planner"}
 _REQUIRED_TOP = ("chart", "own_ship", "goal")
-PLANNER_DEFAULTS = {
-    "w1": 1.0,
-    "w2": 1.0,
-    "time_budget_s": 1.0,
-    "max_iterations": 20000,
-    "step_m": 300.0,
-    "seed": 1,
+PLANNER_DEFAULTS = {  # the planner's own defaults
+    "w1": PlannerParameters.w1,
+    "w2": PlannerParameters.w2,
+    "time_budget_s": SearchParameters.time_budget_s,
+    "max_iterations": SearchParameters.max_iterations,
+    "step_m": SearchParameters.step_m,
+    "seed": SearchParameters.seed,
 }
 CHART_DEFAULTS = {"clearance_m": 0.5, "simplify_m": 0.0}
 DENSITY_PAD_BANDWIDTHS = 3.0  # the density grid reaches this far beyond the navigable area
