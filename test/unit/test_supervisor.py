@@ -241,3 +241,14 @@ def test_the_what_if_area_has_geometry_of_its_own():
     assert copy.geometry is not AREA.geometry and shapely.equals(copy.geometry, AREA.geometry)
     assert shapely.is_prepared(copy.geometry) and copy.draught_m == AREA.draught_m
     assert np.array_equal(copy.triangles, AREA.triangles)
+
+
+def test_the_stop_hook_ends_the_search_and_changes_nothing_while_it_says_go_on():
+    job = supervisor().step(picture(), clock_s=0.0)  # 500 iterations, no time budget
+    plain = plan(job.problem, job.params)
+    asked = []
+    watched = plan(job.problem, job.params, stop=lambda iterations, best: asked.append(best) or False)
+    assert np.array_equal(plain.points, watched.points) and plain.cost == watched.cost
+    assert len(asked) == plain.iterations == 500
+    stopped = plan(job.problem, job.params, stop=lambda iterations, best: iterations >= 120)
+    assert stopped.iterations == 120
