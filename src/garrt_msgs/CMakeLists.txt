@@ -16,6 +16,7 @@ rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/AisReport.msg"
   "srv/GetDensityGrid.srv"
   "srv/PlanPath.srv"
+  "srv/ManageLifecycleNodes.srv"
   "action/ComputeEvasivePath.action"
   DEPENDENCIES std_msgs action_msgs
 )

@@ -46,14 +46,29 @@ def test_the_plan_goes_out_as_a_path_in_the_frame_asked_for(launch, probe):
     assert plan.header.frame_id == path.header.frame_id == "world"
     probe.spin_until(lambda: markers, 10.0, "the markers")
     assert {m.header.frame_id for m in markers[-1].markers if m.action == m.ADD} == {"world"}
-    # REP-103: x = east, y = north; each pose's x axis points along the leg leaving it.
+    # The track sailed, REP-103 (x = east, y = north): from the own ship to the goal, through each
+    # corner's acceptance circle, each pose's x axis along the chord leaving it.
     xy = np.array([[p.pose.position.x, p.pose.position.y] for p in path.poses])
-    np.testing.assert_array_equal(xy, [[w.east, w.north] for w in plan.waypoints])
-    legs = np.diff(xy, axis=0)
-    for pose, leg in zip(path.poses, np.vstack([legs, legs[-1:]]), strict=True):
+    corners = np.array([[w.east, w.north] for w in plan.waypoints])
+    np.testing.assert_allclose(xy[0], corners[0], atol=1e-6)
+    np.testing.assert_allclose(xy[-1], corners[-1], atol=1e-6)
+    for corner, waypoint in zip(corners[1:-1], plan.waypoints[1:-1], strict=True):
+        assert np.linalg.norm(xy - corner, axis=1).min() <= waypoint.acceptance_radius
+    chords = np.diff(xy, axis=0)
+    for pose, chord in zip(path.poses, np.vstack([chords, chords[-1:]]), strict=True):
         heading = rotate(pose.pose.orientation, np.array([1.0, 0.0, 0.0]))
-        np.testing.assert_allclose(heading[:2], leg / np.linalg.norm(leg), atol=1e-9)
+        np.testing.assert_allclose(heading[:2], chord / np.linalg.norm(chord), atol=1e-9)
         assert abs(heading[2]) < 1e-12
+    # Its turns are arcs of the own ship's turning radius, never tighter: the circle through three
+    # consecutive points of a turn has that radius.
+    radius = scenario.own_ship.turning_radius_m
+    a, b, c = xy[:-2], xy[1:-1], xy[2:]
+    twice_area = np.abs((b[:, 0] - a[:, 0]) * (c[:, 1] - a[:, 1]) - (b[:, 1] - a[:, 1]) * (c[:, 0] - a[:, 0]))
+    sides = np.linalg.norm(b - a, axis=1) * np.linalg.norm(c - b, axis=1) * np.linalg.norm(c - a, axis=1)
+    turning = twice_area > 1e-6 * sides ** (2 / 3)
+    circumradius = sides[turning] / (2.0 * twice_area[turning])
+    assert turning.sum() >= 3 and circumradius.min() >= 0.99 * radius, np.sort(circumradius)[:5]
+    assert np.isclose(circumradius, radius, rtol=1e-3).sum() >= 3
 
 
 def _goal(traffic: Traffic, scenario, area: NavigableArea) -> ComputeEvasivePath.Goal:

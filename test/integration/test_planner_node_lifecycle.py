@@ -7,24 +7,29 @@ import time
 
 import pytest
 from diagnostic_msgs.msg import DiagnosticArray
-from lifecycle_msgs.msg import Transition
-from lifecycle_msgs.srv import ChangeState, GetState
+from lifecycle_msgs.srv import GetState
 from test_faults_planner import Traffic, load, start_nodes
 
 from garrt_msgs.msg import NavigableArea, WaypointSequence
-from ros_harness import set_parameters
+from ros_harness import change_state, lifecycle_state, set_parameters
 
 pytestmark = pytest.mark.integration
 QUIET_S = 2.0  # how long a node that must not plan is watched
 
 
-def lifecycle_state(probe) -> str:
-    return probe.call(GetState, "/planner_node/get_state", GetState.Request()).current_state.label
+def wait_for_lifecycle_services(probe, timeout_s: float = 60.0) -> None:
+    """The node process is up (its start may take a while on a loaded machine)."""
+    client = probe.node.create_client(GetState, "/planner_node/get_state")
+    probe.spin_until(client.service_is_ready, timeout_s, "planner_node's lifecycle services")
+    probe.node.destroy_client(client)
 
 
-def transition(probe, transition_id: int) -> bool:
-    request = ChangeState.Request(transition=Transition(id=transition_id))
-    return probe.call(ChangeState, "/planner_node/change_state", request).success
+def state(probe) -> str:
+    return lifecycle_state(probe, "planner_node")
+
+
+def transition(probe, label: str) -> bool:
+    return change_state(probe, "planner_node", label)
 
 
 def graph(probe) -> dict[str, int]:
@@ -66,57 +71,60 @@ def success(plan: WaypointSequence) -> bool:
 
 def test_every_lifecycle_transition(launch, probe):
     scenario = load()
-    _, planner = start_nodes(launch, scenario, autostart=False)
+    _, planner = start_nodes(launch, scenario, activate=False)
     area = probe.wait_for_message(NavigableArea, "navigable_area", timeout_s=60)
-    assert lifecycle_state(probe) == "unconfigured"
+    wait_for_lifecycle_services(probe)
+    assert state(probe) == "unconfigured"
     traffic = Traffic(probe, scenario, area)
     wait_for_graph(probe, UNCONFIGURED)
 
-    assert transition(probe, Transition.TRANSITION_CONFIGURE) and lifecycle_state(probe) == "inactive"
+    assert transition(probe, "configure") and state(probe) == "inactive"
     wait_for_graph(probe, INACTIVE)
     quiet(traffic)
 
-    assert transition(probe, Transition.TRANSITION_ACTIVATE) and lifecycle_state(probe) == "active"
+    assert transition(probe, "activate") and state(probe) == "active"
     wait_for_graph(probe, ACTIVE)
     traffic.until(success)
 
-    assert transition(probe, Transition.TRANSITION_DEACTIVATE) and lifecycle_state(probe) == "inactive"
+    assert transition(probe, "deactivate") and state(probe) == "inactive"
     wait_for_graph(probe, INACTIVE)
     quiet(traffic)
 
-    assert transition(probe, Transition.TRANSITION_ACTIVATE)
+    assert transition(probe, "activate")
     traffic.until(success, after_ns=traffic.now_ns())  # planning resumes
 
-    assert transition(probe, Transition.TRANSITION_DEACTIVATE)
-    assert transition(probe, Transition.TRANSITION_CLEANUP) and lifecycle_state(probe) == "unconfigured"
+    assert transition(probe, "deactivate")
+    assert transition(probe, "cleanup") and state(probe) == "unconfigured"
     wait_for_graph(probe, UNCONFIGURED)
 
     # Configured afresh (the chart and tracks were freed): it gets the latched chart again and plans.
-    assert transition(probe, Transition.TRANSITION_CONFIGURE)
-    assert transition(probe, Transition.TRANSITION_ACTIVATE)
+    assert transition(probe, "configure")
+    assert transition(probe, "activate")
     traffic.until(success, after_ns=traffic.now_ns())
 
-    assert transition(probe, Transition.TRANSITION_ACTIVE_SHUTDOWN) and lifecycle_state(probe) == "finalized"
+    assert transition(probe, "shutdown") and state(probe) == "finalized"
     wait_for_graph(probe, UNCONFIGURED)
     assert planner.alive, planner.output()
 
 
 def test_a_bad_parameter_fails_configure_with_the_reason_until_it_is_set_right(launch, probe):
     scenario = load()
-    _, planner = start_nodes(launch, scenario, sampler="uniform")
+    _, planner = start_nodes(launch, scenario, activate=False, sampler="uniform")
     statuses = probe.collect(DiagnosticArray, "/diagnostics")
 
     def refused() -> bool:
         return any("configure failed" in s.message for m in statuses for s in m.status)
 
+    wait_for_lifecycle_services(probe)
+    assert not transition(probe, "configure")
     probe.spin_until(refused, 30.0, "planner_node to say why it does not configure")
     message = next(s.message for m in statuses for s in m.status if "configure failed" in s.message)
     assert "sampler must be one of triangulation, rejection; got 'uniform'" in message
-    assert lifecycle_state(probe) == "unconfigured"
+    assert state(probe) == "unconfigured"
 
     assert set_parameters(probe, "planner_node", sampler="rejection")[0].successful
-    assert transition(probe, Transition.TRANSITION_CONFIGURE)
-    assert transition(probe, Transition.TRANSITION_ACTIVATE)
+    assert transition(probe, "configure")
+    assert transition(probe, "activate")
     area = probe.wait_for_message(NavigableArea, "navigable_area", timeout_s=60)
     plan = Traffic(probe, scenario, area).until(success)
     assert plan.encounter == WaypointSequence.HEAD_ON
@@ -125,7 +133,7 @@ def test_a_bad_parameter_fails_configure_with_the_reason_until_it_is_set_right(l
 
 @pytest.mark.parametrize(("name", "value"), [("max_iterations", 0), ("w1", 1), ("time_budget_s", 100.0)])
 def test_a_start_up_value_of_the_wrong_type_or_range_ends_the_process_with_the_reason(launch, name, value):
-    planner = launch("garrt_planner", "planner_node", parameters={name: value})
+    planner = launch("garrt_planner", "planner_node", activate=False, parameters={name: value})
     assert planner.process.wait(timeout=30) == 2
     output = planner.output()
     assert "error: " in output and name in output, output

@@ -24,7 +24,6 @@ REFUSED = {  # value -> a part of the reason
     "nominal_route_latlon": ([55.5, 10.5, 55.6], "2 points or more"),
     "nominal_route_durability": ("volatile", "read-only"),
     "frame_id": ("", "frame_id must name a frame"),
-    "autostart": (False, "read-only"),
 }
 
 

@@ -1,4 +1,4 @@
-"""RViz markers of a plan: the path, each waypoint's acceptance circle, the target domains now,
+"""RViz markers of a plan: the track sailed, each waypoint's acceptance circle, the target domains now,
 and optionally the search tree. x = east, y = north (REP-103)."""
 
 from __future__ import annotations
@@ -12,6 +12,7 @@ from visualization_msgs.msg import Marker, MarkerArray
 
 from garrt_planner.encounter.kinematics import Vessel
 from garrt_planner.encounter.target_domain import domain_polygon
+from garrt_planner.nodes.plan_message import track_points
 from garrt_planner.planning.planner import PlanResult
 
 PATH = ColorRGBA(r=0.9, g=0.2, b=0.1, a=1.0)
@@ -43,7 +44,7 @@ def plan_markers(
     markers = [Marker(action=Marker.DELETEALL)]
     if result.points is not None and len(result.points) >= 2:
         path = _marker("plan/path", 0, Marker.LINE_STRIP, PATH, 8.0, header)
-        path.points = _points(result.points)
+        path.points = _points(track_points(result))  # the turns as sailed, not the corners
         markers.append(path)
         for k, waypoint in enumerate(result.waypoints):
             circle = _marker("plan/acceptance", k, Marker.LINE_STRIP, ACCEPTANCE, 3.0, header)

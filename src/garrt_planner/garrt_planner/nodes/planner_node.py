@@ -1,11 +1,11 @@
 """planner_node: watches the own ship and the traffic, and plans an evasive path when it must give way.
 
-A managed (lifecycle) node. configure: read and check every parameter (a bad one fails the transition
-with the reason on /diagnostics; one rclpy refuses, of the wrong type or out of range, ends the
-process at start-up with exit code 2 and the reason), make the publishers and the planning worker; activate: subscribe,
+A managed (lifecycle) node, brought up by the suite's lifecycle_manager (or `ros2 lifecycle set`).
+configure: read and check every parameter (a bad one fails the transition with the reason on
+/diagnostics; one rclpy refuses, of the wrong type or out of range, ends the process at start-up
+with exit code 2 and the reason), make the publishers and the planning worker; activate: subscribe,
 serve and assess; deactivate: stop subscribing, serving and assessing (a plan still running is
-dropped); cleanup: free the worker, the chart, the grids and the tracks. With `autostart` (the
-default) it configures and activates itself; a lifecycle manager starts it with `autostart:=false`.
+dropped); cleanup: free the worker, the chart, the grids and the tracks.
 
 Inputs: own ship (`own_ship/state`), tracked targets (`targets`) and AIS reports (`ais/reports`, best
 effort like any sensor data, turned into tracks by MMSI and dropped after `track_timeout_s`), the
@@ -16,7 +16,7 @@ the `nominal_route_latlon` parameter).
 The decisions (when and towards what to plan, the seed, the density class, late results) are the
 ROS-free `Supervisor`'s; this node translates messages for it, runs its plans on a worker thread
 with a deadline and publishes: `waypoints` (WaypointSequence), `plan` (nav_msgs/Path, the same
-waypoints), `planner/markers`, /diagnostics. What-if planning: the `compute_evasive_path` action
+waypoints' track, its turns as sailed), `planner/markers`, /diagnostics. What-if planning: the `compute_evasive_path` action
 (feedback and cancel) and the `plan_path` service.
 
 Threads: subscriptions, the assessment timer, the worker's results and the what-if requests run on
@@ -54,7 +54,7 @@ from garrt_msgs.msg import DensityGrid as DensityGridMsg
 from garrt_msgs.msg import NavigableArea as NavigableAreaMsg
 from garrt_msgs.srv import GetDensityGrid, PlanPath
 from garrt_planner.density.frame import in_frame
-from garrt_planner.encounter.kinematics import Vessel
+from garrt_planner.encounter.kinematics import OwnShip, Vessel
 from garrt_planner.encounter.target_tracks import TargetTracks
 from garrt_planner.nodes.density_message import from_message as grid_from_message
 from garrt_planner.nodes.plan_markers import plan_markers
@@ -62,6 +62,7 @@ from garrt_planner.nodes.plan_message import (
     own_ship_from_message,
     path_message,
     status_only,
+    track_points,
     vessel_from_message,
     waypoint_sequence,
 )
@@ -152,8 +153,6 @@ class PlannerNode(LifecycleNode):
         self._assess_timer = None
         self.add_post_set_parameters_callback(self._on_parameters_set)
         self._status.warn("unconfigured")
-        if self._values["autostart"] and self.trigger_configure() == SUCCESS:
-            self.trigger_activate()
 
     # ---- lifecycle -----------------------------------------------------------------------------
     @_logged
@@ -416,11 +415,14 @@ class PlannerNode(LifecycleNode):
         if own_msg is None:
             return Picture(None, math.nan)
         time_s = self._stamp_s(own_msg.header.stamp)
-        own = own_ship_from_message(
-            own_msg, values["own_length_m"], values["own_draught_m"], values["own_turning_radius_m"]
-        )
+        own = self._own_ship(own_msg, values["own_turning_radius_m"])
         targets = self._tracks.vessels_at(time_s)
         return Picture(own, time_s, targets, self._area, self._route(), dict(self._grids))
+
+    def _own_ship(self, msg: VesselState, turning_radius_m: float) -> OwnShip:
+        values = self._values
+        return own_ship_from_message(msg, values["own_length_m"], values["own_draught_m"], turning_radius_m,
+                                     values["own_beam_m"], values["own_yaw_time_constant_s"])  # fmt: skip
 
     def _route(self) -> np.ndarray | None:
         if self._route_msg is not None:
@@ -474,7 +476,7 @@ class PlannerNode(LifecycleNode):
         markers = plan_markers(
             published, job.problem.targets, stamp, values["frame_id"], values["publish_tree"]
         )
-        self._publish(sequence, markers)
+        self._publish(sequence, track_points(published), markers)
         self._report_plan(published, job, counters)
 
     def _report_plan(self, result: PlanResult, job: PlanJob, counters: dict) -> None:
@@ -496,17 +498,20 @@ class PlannerNode(LifecycleNode):
     def _publish_report(self, report: Report) -> None:
         with self._lock:
             frame_id = self._values["frame_id"]
-        self._publish(status_only(report.status, report.message, self.get_clock().now().to_msg(), frame_id))
+        sequence = status_only(report.status, report.message, self.get_clock().now().to_msg(), frame_id)
+        self._publish(sequence, np.empty((0, 2)))
         (self._status.error if report.status == Status.TIMEOUT else self._status.warn)(report.message)
 
-    def _publish(self, sequence: WaypointSequence, markers: MarkerArray | None = None) -> None:
-        """The plan on `waypoints` and as a Path on `plan` (empty without waypoints, so a display
+    def _publish(
+        self, sequence: WaypointSequence, track: np.ndarray, markers: MarkerArray | None = None
+    ) -> None:
+        """The plan on `waypoints` and its track as a Path on `plan` (empty without one, so a display
         does not keep showing a plan that no longer holds); nothing once cleaned up."""
         outputs = self._outputs
         if not outputs:
             return
         outputs["waypoints"].publish(sequence)
-        outputs["plan"].publish(path_message(sequence))
+        outputs["plan"].publish(path_message(track, sequence.header))
         if markers is not None:
             outputs["markers"].publish(markers)
 
@@ -518,8 +523,9 @@ class PlannerNode(LifecycleNode):
         stamp, frame_id = self.get_clock().now().to_msg(), values["frame_id"]
         if area is None:
             return status_only(Status.NO_CHART, "no navigable area received yet", stamp, frame_id)
-        radius = turning_radius if turning_radius > 0 else values["own_turning_radius_m"]
-        own = own_ship_from_message(own_msg, values["own_length_m"], values["own_draught_m"], radius)
+        own = self._own_ship(
+            own_msg, turning_radius if turning_radius > 0 else values["own_turning_radius_m"]
+        )
         targets = [vessel_from_message(t) for t in target_msgs]
         with self._what_if_lock:
             if self._what_if_area is None or self._what_if_area[0] is not area:
@@ -528,7 +534,7 @@ class PlannerNode(LifecycleNode):
                 self._what_if_area[1], own, (goal.east, goal.north), targets, grids
             )
             try:
-                result = plan(problem, planner_parameters(values), stop)
+                result = plan(problem, planner_parameters(values), stop=stop)
             except Exception as error:  # as on the worker: a planner bug must not end the node
                 self._status.error(f"what-if planning failed: {error!r}")
                 return status_only(Status.NO_PATH, f"planning failed: {error}", stamp, frame_id)

@@ -8,12 +8,14 @@ A running node applies a change at once, except where a parameter is read-only (
 
 from __future__ import annotations
 
+import math
 from typing import Any
 
 from rclpy.parameter import Parameter
 
 from garrt_enc.ros_parameters import ParameterSpec
 from garrt_planner.encounter.colregs import ColregsParameters
+from garrt_planner.encounter.kinematics import DEFAULT_YAW_TIME_CONSTANT_S
 from garrt_planner.encounter.target_tracks import DEFAULT_TIMEOUT_S
 from garrt_planner.planning.planner import SAMPLERS, PlannerParameters
 from garrt_planner.planning.replan_policy import ReplanParameters
@@ -53,6 +55,20 @@ PARAMETERS = [
     ParameterSpec(
         "own_turning_radius_m", 500.0, "own ship minimum turning radius, m", minimum=0.0, maximum=20000.0
     ),
+    ParameterSpec(
+        "own_beam_m",
+        math.nan,
+        "own ship beam, m (NaN: the VesselState's, else from the length)",
+        minimum=1.0,
+        maximum=100.0,
+    ),
+    ParameterSpec(
+        "own_yaw_time_constant_s",
+        DEFAULT_YAW_TIME_CONSTANT_S,
+        "own ship Nomoto T: a turn ordered now takes effect after speed x T, s",
+        minimum=0.0,
+        maximum=600.0,
+    ),
     # cost and search
     ParameterSpec("w1", PLANNER.w1, "weight of the density term: w1 * integral(1 - F) ds", minimum=0.0),
     ParameterSpec("w2", PLANNER.w2, "weight of the path length", minimum=0.0),
@@ -88,7 +104,15 @@ PARAMETERS = [
         "sampler",
         PLANNER.sampler,
         "triangulation (the paper's) or rejection (the baseline)",
-        choices=SAMPLERS,
+        choices=tuple(SAMPLERS),
+    ),
+    ParameterSpec(
+        "cross_track_allowance_m",
+        math.nan,
+        "how far the track controller may stray from the track, kept clear besides half the beam, m "
+        "(NaN: from the own ship's speed, yaw time constant and turning radius)",
+        minimum=0.0,
+        maximum=5000.0,
     ),
     # COLREGs and risk (defaults: see garrt_planner.encounter.colregs)
     ParameterSpec("dcpa_max_m", COLREGS.dcpa_max_m, "a target is at risk when DCPA <= this, m", minimum=0.0),
@@ -173,12 +197,6 @@ PARAMETERS = [
         "use_density_service", True, "ask density_node's get_density_grid when no grid was received"
     ),
     ParameterSpec("publish_tree", False, "add the search tree to the RViz markers"),
-    ParameterSpec(
-        "autostart",
-        True,
-        "configure and activate at start-up; false: stay unconfigured for a lifecycle manager",
-        read_only=True,
-    ),
 ]
 
 SPECS = {spec.name: spec for spec in PARAMETERS}
@@ -199,6 +217,7 @@ def planner_parameters(values: dict[str, Any]) -> PlannerParameters:
         dcpa_max_m=values["dcpa_max_m"],
         tcpa_max_s=values["tcpa_max_s"],
     )
+    allowance = values["cross_track_allowance_m"]
     return PlannerParameters(
         w1=values["w1"],
         w2=values["w2"],
@@ -206,6 +225,7 @@ def planner_parameters(values: dict[str, Any]) -> PlannerParameters:
         colregs=colregs,
         sampler=values["sampler"],
         domain_margin_m=values["domain_margin_m"],
+        cross_track_allowance_m=None if math.isnan(allowance) else allowance,
     )
 
 

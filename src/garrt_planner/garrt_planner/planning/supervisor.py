@@ -171,7 +171,12 @@ class Supervisor:
         reason = self._policy.reason(picture.time_s, [a.target for a in give_way])
         if reason is None and self._current_points is not None:
             if not remaining_path_clear(
-                picture.area, picture.own, picture.targets, assessments, self._current_points
+                picture.area,
+                picture.own,
+                picture.targets,
+                assessments,
+                self._current_points,
+                self.planner.cross_track_allowance_m,
             ):
                 reason = "the current plan is no longer feasible"
         return reason
