@@ -108,11 +108,19 @@ def test_the_demo_encounter_is_planned_and_echoed(suite, probe):
     assert area.covers_segments(points[:-1], points[1:]).all(), "a leg of the echoed plan leaves the water"
 
 
-@pytest.mark.xfail(strict=True, reason="planner_node's nav_msgs/Path output `plan` is not built yet")
 def test_the_plan_is_echoed_as_a_nav_msgs_path(suite):
-    _wait_for_evasive_plan(suite)
-    path = _echo_once("/plan")
+    plan = _wait_for_evasive_plan(suite)
+    deadline = time.monotonic() + CLI_TIMEOUT_S
+    while (path := _echo_once("/plan")) is None and time.monotonic() < deadline:
+        time.sleep(1.0)  # the CLI's own discovery may not see the topic at first
     assert path and path["header"]["frame_id"] == "map" and len(path["poses"]) >= 2
+    # the track of the latched plan (x = east, y = north) from the own ship to the goal; the plan may
+    # have been replaced between the two echoes, so only a plan with the same stamp is compared
+    if path["header"]["stamp"] == plan["header"]["stamp"]:
+        ends = [path["poses"][k]["pose"]["position"] for k in (0, -1)]
+        corners = [plan["waypoints"][k] for k in (0, -1)]
+        for end, corner in zip(ends, corners, strict=True):
+            assert abs(end["x"] - corner["east"]) < 1e-6 and abs(end["y"] - corner["north"]) < 1e-6
 
 
 def test_topic_qos_is_as_documented(suite):

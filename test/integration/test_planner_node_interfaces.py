@@ -70,6 +70,22 @@ def test_the_plan_goes_out_as_a_path_in_the_frame_asked_for(launch, probe):
     assert turning.sum() >= 3 and circumradius.min() >= 0.99 * radius, np.sort(circumradius)[:5]
     assert np.isclose(circumradius, radius, rtol=1e-3).sum() >= 3
 
+    # The own ship reported on land: the plan is no longer clear and the replan finds no start.
+    # That status goes out on waypoints; the Path stays the track still sailed.
+    traffic.own.east += 50_000.0
+    refused = traffic.until(
+        lambda p: p.status == WaypointSequence.START_NOT_NAVIGABLE, after_ns=traffic.now_ns()
+    )
+    end = time.monotonic() + 1.0
+    while time.monotonic() < end:
+        traffic.step()
+
+    def ns(stamp) -> int:
+        return stamp.sec * 10**9 + stamp.nanosec
+
+    assert not refused.waypoints and len(paths[-1].poses) >= 2
+    assert all(ns(p.header.stamp) < ns(refused.header.stamp) for p in paths)
+
 
 def _goal(traffic: Traffic, scenario, area: NavigableArea) -> ComputeEvasivePath.Goal:
     from garrt_enc.local_frame import LocalFrame

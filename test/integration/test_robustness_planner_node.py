@@ -23,7 +23,7 @@ REFUSED = {  # value -> a part of the reason
     "time_budget_s": (120.0, "out of range"),
     "nominal_route_latlon": ([55.5, 10.5, 55.6], "2 points or more"),
     "nominal_route_durability": ("volatile", "read-only"),
-    "frame_id": ("", "frame_id must name a frame"),
+    "frame_id": ("odom", "read-only"),
 }
 
 

@@ -473,10 +473,13 @@ class PlannerNode(LifecycleNode):
             return
         stamp = self.get_clock().now().to_msg()
         sequence = waypoint_sequence(published, stamp, values["frame_id"])
-        markers = plan_markers(
-            published, job.problem.targets, stamp, values["frame_id"], values["publish_tree"]
-        )
-        self._publish(sequence, track_points(published), markers)
+        if published.track is None:
+            self._publish(sequence)
+        else:
+            markers = plan_markers(
+                published, job.problem.targets, stamp, values["frame_id"], values["publish_tree"]
+            )
+            self._publish(sequence, path_message(track_points(published), sequence.header), markers)
         self._report_plan(published, job, counters)
 
     def _report_plan(self, result: PlanResult, job: PlanJob, counters: dict) -> None:
@@ -498,20 +501,22 @@ class PlannerNode(LifecycleNode):
     def _publish_report(self, report: Report) -> None:
         with self._lock:
             frame_id = self._values["frame_id"]
-        sequence = status_only(report.status, report.message, self.get_clock().now().to_msg(), frame_id)
-        self._publish(sequence, np.empty((0, 2)))
+        self._publish(status_only(report.status, report.message, self.get_clock().now().to_msg(), frame_id))
         (self._status.error if report.status == Status.TIMEOUT else self._status.warn)(report.message)
 
     def _publish(
-        self, sequence: WaypointSequence, track: np.ndarray, markers: MarkerArray | None = None
+        self, sequence: WaypointSequence, path: Path | None = None, markers: MarkerArray | None = None
     ) -> None:
-        """The plan on `waypoints` and its track as a Path on `plan` (empty without one, so a display
-        does not keep showing a plan that no longer holds); nothing once cleaned up."""
+        """The plan on `waypoints`; a plan with a track also as a Path on `plan` and as markers. A status
+        without waypoints leaves those as they are: the own ship keeps sailing the last plan (as
+        own_ship_node does over such messages), so that is what a display shows. Nothing once
+        cleaned up."""
         outputs = self._outputs
         if not outputs:
             return
         outputs["waypoints"].publish(sequence)
-        outputs["plan"].publish(path_message(track, sequence.header))
+        if path is not None:
+            outputs["plan"].publish(path)
         if markers is not None:
             outputs["markers"].publish(markers)
 

@@ -192,6 +192,7 @@ PARAMETERS = [
         "map",
         "frame of the plans, markers and Path published (x = east, y = north)",
         check=lambda name: None if name.strip() else "frame_id must name a frame, got an empty name",
+        read_only=True,
     ),
     ParameterSpec(
         "use_density_service", True, "ask density_node's get_density_grid when no grid was received"
