@@ -29,8 +29,9 @@ from garrt_enc.ros_parameters import ParameterSpec
 from garrt_enc.ros_runtime import run_node
 from garrt_msgs.msg import DensityGrid as DensityGridMsg
 from garrt_msgs.srv import GetDensityGrid
-from garrt_planner.density.build import SOG_MAX_KN, SOG_MIN_KN, DensityParams, cached_density_grid
 from garrt_planner.density.grid import DensityGrid
+from garrt_planner.density.params import SOG_MAX_KN, SOG_MIN_KN, DensityParams
+from garrt_planner.density.stream import cached_density_grid
 from garrt_planner.nodes.density_message import MAX_RESOLUTION_M, MIN_RESOLUTION_M, to_costmap, to_message
 
 MAX_CLASSES = 16

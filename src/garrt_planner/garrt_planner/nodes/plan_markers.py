@@ -12,8 +12,8 @@ from visualization_msgs.msg import Marker, MarkerArray
 
 from garrt_planner.encounter.kinematics import Vessel
 from garrt_planner.encounter.target_domain import domain_polygon
-from garrt_planner.nodes.plan_message import track_points
 from garrt_planner.planning.planner import PlanResult
+from garrt_planner.planning.track import track_polyline
 
 PATH = ColorRGBA(r=0.9, g=0.2, b=0.1, a=1.0)
 ACCEPTANCE = ColorRGBA(r=0.9, g=0.6, b=0.1, a=0.8)
@@ -42,9 +42,9 @@ def plan_markers(
 ) -> MarkerArray:
     header = Header(stamp=stamp, frame_id=frame_id)
     markers = [Marker(action=Marker.DELETEALL)]
-    if result.points is not None and len(result.points) >= 2:
+    if result.track is not None:  # the track the ship sails, turns included
         path = _marker("plan/path", 0, Marker.LINE_STRIP, PATH, 8.0, header)
-        path.points = _points(track_points(result))  # the turns as sailed, not the corners
+        path.points = _points(track_polyline(result.track))
         markers.append(path)
         for k, waypoint in enumerate(result.waypoints):
             circle = _marker("plan/acceptance", k, Marker.LINE_STRIP, ACCEPTANCE, 3.0, header)

@@ -11,7 +11,7 @@ from nav_msgs.msg import Path
 from std_msgs.msg import Header
 
 from garrt_msgs.msg import VesselState, Waypoint, WaypointSequence
-from garrt_planner.encounter.kinematics import DEFAULT_YAW_TIME_CONSTANT_S, OwnShip, Vessel
+from garrt_planner.encounter.kinematics import OwnShip, Vessel
 from garrt_planner.planning.planner import PlanResult
 
 
@@ -28,10 +28,10 @@ def own_ship_from_message(
     draught_m: float,
     turning_radius_m: float,
     beam_m: float = math.nan,
-    yaw_time_constant_s: float = DEFAULT_YAW_TIME_CONSTANT_S,
+    yaw_time_constant_s: float = math.nan,
 ) -> OwnShip:
     """The own ship; its length, draught and beam from the message when given there, else the
-    parameters (a beam given nowhere: from the length)."""
+    parameters (NaN: not given; a beam or yaw time constant given nowhere comes from the length)."""
 
     def given(value: float) -> bool:
         return math.isfinite(value) and value > 0
@@ -39,8 +39,9 @@ def own_ship_from_message(
     length = msg.length if given(msg.length) else length_m
     draught = msg.draught if given(msg.draught) else draught_m
     beam = msg.beam if given(msg.beam) else beam_m if given(beam_m) else None
+    yaw = yaw_time_constant_s if math.isfinite(yaw_time_constant_s) else None
     return OwnShip(msg.east, msg.north, msg.course, msg.speed, length, int(msg.mmsi), draught,
-                   turning_radius_m, beam, yaw_time_constant_s)  # fmt: skip
+                   turning_radius_m, beam, yaw)  # fmt: skip
 
 
 def waypoint_sequence(result: PlanResult, stamp, frame_id: str) -> WaypointSequence:
@@ -51,6 +52,8 @@ def waypoint_sequence(result: PlanResult, stamp, frame_id: str) -> WaypointSeque
         Waypoint(north=float(w.north), east=float(w.east), acceptance_radius=float(w.acceptance_radius))
         for w in result.waypoints
     ]
+    msg.turning_radius = float(result.turning_radius_m) if math.isfinite(result.turning_radius_m) else 0.0
+    msg.lateral_margin = float(result.lateral_margin_m) if math.isfinite(result.lateral_margin_m) else 0.0
     msg.cost = float(result.cost) if math.isfinite(result.cost) else 0.0
     msg.length = float(result.length_m) if math.isfinite(result.length_m) else 0.0
     msg.planning_time = float(result.planning_time_s)
@@ -63,16 +66,6 @@ def status_only(status: int, message: str, stamp, frame_id: str) -> WaypointSequ
     msg.header.frame_id = frame_id
     msg.header.stamp = stamp
     return msg
-
-
-def track_points(result: PlanResult) -> np.ndarray:
-    """(n, 2) east/north along the track the own ship sails (its turns as chords of at most
-    PATH_CHORD_ERROR_M from the arc); none without a track."""
-    if result.track is None:
-        return np.empty((0, 2))
-    points = result.track.points(PATH_CHORD_ERROR_M)[0].reshape(-1, 2)
-    moves = np.concatenate([[True], np.linalg.norm(np.diff(points, axis=0), axis=1) > 1e-6])
-    return points[moves]  # (a curve without a second turn repeats its end)
 
 
 def path_message(points: np.ndarray, header: Header) -> Path:

@@ -59,10 +59,10 @@ from garrt_planner.encounter.target_tracks import TargetTracks
 from garrt_planner.nodes.density_message import from_message as grid_from_message
 from garrt_planner.nodes.plan_markers import plan_markers
 from garrt_planner.nodes.plan_message import (
+    PATH_CHORD_ERROR_M,
     own_ship_from_message,
     path_message,
     status_only,
-    track_points,
     vessel_from_message,
     waypoint_sequence,
 )
@@ -76,6 +76,7 @@ from garrt_planner.planning.supervisor import (
     independent_copy,
     what_if_problem,
 )
+from garrt_planner.planning.track import track_polyline
 
 LATCHED = QoSProfile(
     depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL
@@ -479,7 +480,8 @@ class PlannerNode(LifecycleNode):
             markers = plan_markers(
                 published, job.problem.targets, stamp, values["frame_id"], values["publish_tree"]
             )
-            self._publish(sequence, path_message(track_points(published), sequence.header), markers)
+            track = track_polyline(published.track, PATH_CHORD_ERROR_M)
+            self._publish(sequence, path_message(track, sequence.header), markers)
         self._report_plan(published, job, counters)
 
     def _report_plan(self, result: PlanResult, job: PlanJob, counters: dict) -> None:

@@ -15,7 +15,6 @@ from rclpy.parameter import Parameter
 
 from garrt_enc.ros_parameters import ParameterSpec
 from garrt_planner.encounter.colregs import ColregsParameters
-from garrt_planner.encounter.kinematics import DEFAULT_YAW_TIME_CONSTANT_S
 from garrt_planner.encounter.target_tracks import DEFAULT_TIMEOUT_S
 from garrt_planner.planning.planner import SAMPLERS, PlannerParameters
 from garrt_planner.planning.replan_policy import ReplanParameters
@@ -64,8 +63,9 @@ PARAMETERS = [
     ),
     ParameterSpec(
         "own_yaw_time_constant_s",
-        DEFAULT_YAW_TIME_CONSTANT_S,
-        "own ship Nomoto T: a turn ordered now takes effect after speed x T, s",
+        math.nan,
+        "own ship Nomoto T: a turn ordered now takes effect after speed x T, s "
+        "(NaN: from its length and speed, encounter/kinematics.py)",
         minimum=0.0,
         maximum=600.0,
     ),

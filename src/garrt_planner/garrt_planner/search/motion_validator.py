@@ -15,7 +15,6 @@ Nothing here knows the tree: the search hands in motions and start times and get
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from functools import cached_property
 
 import numpy as np
 import shapely
@@ -23,7 +22,8 @@ import shapely
 from garrt_enc.navigable_area import NavigableArea
 from garrt_planner.encounter.colregs import SideRule
 from garrt_planner.encounter.kinematics import OwnShip, TargetSet, Vessel
-from garrt_planner.encounter.target_domain import edges_enter_domains, semi_axes_of
+from garrt_planner.encounter.target_domain import semi_axes_of
+from garrt_planner.search.curve_kernels import chords_clear
 from garrt_planner.search.steering import Curves, turn_straight_turn, turn_then_straight
 
 CHORD_ERROR_M = 1.0  # the turns' polylines lie at most this far inside the true arcs
@@ -40,36 +40,35 @@ def default_cross_track_allowance(own: OwnShip) -> float:
     MIN_CROSS_TRACK_ALLOWANCE_M."""
     if own.turning_radius <= 0.0:
         return MIN_CROSS_TRACK_ALLOWANCE_M
-    lag = own.speed * own.yaw_time_constant_s
+    lag = own.speed * own.yaw_time_constant
     return max(MIN_CROSS_TRACK_ALLOWANCE_M, CROSS_TRACK_LAG_FACTOR * lag * lag / own.turning_radius)
 
 
-@dataclass(frozen=True)
 class Motions:
     """k curves and their polylines (made when first needed): points (k, m, 2), each within
     `chord_error_m` inside the true arcs, and the arc length at each point (k, m)."""
 
-    curves: Curves
-    chord_error_m: float
+    __slots__ = ("curves", "chord_error_m", "length", "_polylines")
+
+    def __init__(self, curves: Curves, chord_error_m: float) -> None:
+        self.curves, self.chord_error_m, self.length = curves, chord_error_m, curves.length
+        self._polylines: tuple[np.ndarray, np.ndarray] | None = None
 
     def __len__(self) -> int:
         return len(self.curves)
 
-    @property
-    def length(self) -> np.ndarray:
-        return self.curves.length
-
-    @cached_property
-    def _polylines(self) -> tuple[np.ndarray, np.ndarray]:
-        return self.curves.points(self.chord_error_m)
+    def _made(self) -> tuple[np.ndarray, np.ndarray]:
+        if self._polylines is None:
+            self._polylines = self.curves.points(self.chord_error_m)
+        return self._polylines
 
     @property
     def points(self) -> np.ndarray:
-        return self._polylines[0]
+        return self._made()[0]
 
     @property
     def arc_length(self) -> np.ndarray:
-        return self._polylines[1]
+        return self._made()[1]
 
     def select(self, index: np.ndarray) -> Motions:
         return Motions(self.curves.select(index), self.chord_error_m)
@@ -125,6 +124,7 @@ class MotionValidator:
         self.semi_axes = semi_axes_of(self.target_set) + self.domain_margin_m
         self.time_dependent = bool(self.targets)
         self.water = self.area.eroded(self.lateral_margin_m + self.motion.chord_error_m)
+        self._rules = np.array([rule.forbidden_band() for rule in self.side_rules], float).reshape(-1, 4)
 
     @property
     def lateral_margin_m(self) -> float:
@@ -151,22 +151,26 @@ class MotionValidator:
         if not self.time_dependent or not k:
             return np.ones(k, bool)
         starts, ends, s0, s1 = motions.chords()
-        start_times = np.repeat(np.broadcast_to(np.asarray(t0, float), (k,)), motions.points.shape[1] - 1)
-        a, b = self.target_set.body_motion(
-            starts, ends, start_times + s0 / self.speed, start_times + s1 / self.speed
-        )
-        bad = edges_enter_domains(a, b, self.semi_axes).any(axis=0)
-        for rule in self.side_rules:
-            bad |= rule.violated(a[rule.target_index], b[rule.target_index])
-        return ~bad.reshape(k, -1).any(axis=1)
+        per_motion = motions.points.shape[1] - 1
+        start_times = np.repeat(t0, per_motion)
+        targets = self.target_set
+        return chords_clear(np.ascontiguousarray(starts), np.ascontiguousarray(ends), start_times + s0 / self.speed,
+                            start_times + s1 / self.speed, targets.position, targets.velocity,
+                            np.ascontiguousarray(targets.basis), self.semi_axes, self._rules, per_motion)  # fmt: skip
 
     def valid(self, motions: Motions, t0: np.ndarray) -> np.ndarray:
-        """Water and targets together; the target test only for motions in water."""
-        ok = np.isfinite(motions.length)
-        ok[ok] = self.in_water(motions.select(np.flatnonzero(ok)))
+        """Water and targets together for motions sailed from times t0 (one per motion); the target
+        test only for motions in water."""
+        finite = np.isfinite(motions.length)
+        if not finite.all():
+            ok = finite
+            ok[finite] = self.valid(motions.select(np.flatnonzero(finite)), t0[finite])
+            return ok
+        ok = self.in_water(motions)
         if self.time_dependent and ok.any():
+            if ok.all():
+                return self.clear_of_targets(motions, t0)
             sel = np.flatnonzero(ok)
-            t0 = np.broadcast_to(np.asarray(t0, float), (len(motions),))
             ok[sel] = self.clear_of_targets(motions.select(sel), t0[sel])
         return ok
 
@@ -180,4 +184,4 @@ class MotionValidator:
         """A whole track (consecutive curves from the own ship's state at t = 0) in water and clear."""
         motions = self.motion.sampled(curves)
         t0 = np.concatenate([[0.0], np.cumsum(curves.length)[:-1]]) / self.speed
-        return bool(self.valid(motions, t0).all())
+        return bool(self.valid(motions, np.asarray(t0, float)).all())
