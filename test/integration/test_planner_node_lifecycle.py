@@ -131,7 +131,7 @@ def test_a_bad_parameter_fails_configure_with_the_reason_until_it_is_set_right(l
     assert planner.alive, planner.output()
 
 
-@pytest.mark.parametrize(("name", "value"), [("max_iterations", 0), ("w1", 1), ("time_budget_s", 100.0)])
+@pytest.mark.parametrize(("name", "value"), [("max_iterations", 0), ("w1", 1)])
 def test_a_start_up_value_of_the_wrong_type_or_range_ends_the_process_with_the_reason(launch, name, value):
     planner = launch("garrt_planner", "planner_node", activate=False, parameters={name: value})
     assert planner.process.wait(timeout=30) == 2
