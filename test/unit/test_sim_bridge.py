@@ -96,7 +96,7 @@ def test_demo_makes_one_frame_one_clock_and_the_route_for_every_node(demo_setup)
         "traffic_node",
         "own_ship_node",
     ]
-    assert nodes["lifecycle_manager"] == {"node_names": ["enc_map_node"], "autostart": True}
+    assert nodes["lifecycle_manager"] == {"node_names": ["enc_map_node", "planner_node"], "autostart": True}
     origins = {(p["origin_lat"], p["origin_lon"]) for p in nodes.values() if "origin_lat" in p}
     assert origins == {(setup.frame.origin_lat, setup.frame.origin_lon)} and len(origins) == 1
     own = nodes["own_ship_node"]

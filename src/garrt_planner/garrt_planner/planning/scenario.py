@@ -335,6 +335,7 @@ def load_density(scenario: Scenario, area: NavigableArea) -> DensityGrid | None:
     """The density grid in the chart's frame over the navigable area, or None without a density section."""
     if scenario.density is None:
         return None
+    from garrt_planner.density.experience import experience_class
     from garrt_planner.density.grid import DensityGrid
     from garrt_planner.density.params import DensityParams
     from garrt_planner.density.stream import build_density_grid_from_files
@@ -348,6 +349,12 @@ def load_density(scenario: Scenario, area: NavigableArea) -> DensityGrid | None:
             raise InputError(
                 f"{spec['grid']}: density grid origin ({grid.origin_lat}, {grid.origin_lon}) differs from the "
                 f"chart frame ({frame.origin_lat}, {frame.origin_lon})"
+            )
+        experience = experience_class([grid.min_draught_m], scenario.own_ship.draught_m)
+        if not experience.deep_enough:  # the experience must be of vessels at least as deep
+            raise InputError(
+                f"{spec['grid']}: {experience.describe()}; make the grid with "
+                f"`garrt density ... --min-draught {scenario.own_ship.draught_m:g}`"
             )
         return grid
     pad = DENSITY_PAD_BANDWIDTHS * spec["bandwidth_m"]
