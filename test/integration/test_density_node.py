@@ -62,10 +62,16 @@ def test_grids_reach_a_late_subscriber_and_the_service_picks_the_class(launch, p
     values = np.asarray(by_class[0.0].values)
     assert values.size == by_class[0.0].rows * by_class[0.0].cols and math.isclose(values.max(), 1.0)
 
-    reply = probe.call(GetDensityGrid, "get_density_grid", GetDensityGrid.Request(min_draught=7.5))
-    assert reply.success and reply.grid.min_draught == 5.0
-    shallow = probe.call(GetDensityGrid, "get_density_grid", GetDensityGrid.Request(min_draught=2.0))
-    assert shallow.success and shallow.grid.min_draught == 0.0
+    # the experience of vessels at least as deep: the shallowest class at or above, else the deepest
+    for draught, expected in ((2.0, 5.0), (5.0, 5.0), (0.0, 0.0)):
+        reply = probe.call(GetDensityGrid, "get_density_grid", GetDensityGrid.Request(min_draught=draught))
+        assert reply.success and reply.grid.min_draught == expected, (draught, reply.message)
+    deeper = probe.call(GetDensityGrid, "get_density_grid", GetDensityGrid.Request(min_draught=7.5))
+    assert (
+        deeper.success
+        and deeper.grid.min_draught == 5.0
+        and "no density grid of vessels >= 7.5 m" in deeper.message
+    )
     bad = probe.call(GetDensityGrid, "get_density_grid", GetDensityGrid.Request(min_draught=math.nan))
     assert not bad.success and "finite" in bad.message
 

@@ -6,7 +6,8 @@ Lifecycle (garrt_enc.ros_lifecycle): configure checks the parameters and builds 
 (unreadable AIS, no vessel in the region or a bad grid file fails it with the reason on
 /diagnostics; a class without vessels that deep is left out with a note); activate publishes them on
 `density_grid` with transient-local QoS (one message per class, all kept for late subscribers),
-serves `get_density_grid` (GetDensityGrid: the largest class <= the asked draught) and publishes
+serves `get_density_grid` (GetDensityGrid: the shallowest class at or above the asked draught, else
+the deepest, as density/experience.py chooses for the planner) and publishes
 the costmap-style layer `density_grid/costmap` (nav_msgs/OccupancyGrid, 100 (1 - F): 0 = the most
 sailed water, 100 = never sailed). Built grids are cached on disk and reused while the AIS files and
 parameters are unchanged. A run-time parameter change builds again; `frame_id` is read-only.
@@ -29,6 +30,7 @@ from garrt_enc.ros_parameters import ParameterSpec
 from garrt_enc.ros_runtime import run_node
 from garrt_msgs.msg import DensityGrid as DensityGridMsg
 from garrt_msgs.srv import GetDensityGrid
+from garrt_planner.density.experience import experience_class
 from garrt_planner.density.grid import DensityGrid
 from garrt_planner.density.params import SOG_MAX_KN, SOG_MIN_KN, DensityParams
 from garrt_planner.density.stream import cached_density_grid
@@ -126,7 +128,7 @@ PARAMETERS = [
     ParameterSpec(
         "costmap_draught_m",
         math.nan,
-        "draught class shown on density_grid/costmap: the largest class <= this, m; NaN: the largest",
+        "draught class shown on density_grid/costmap: the shallowest class >= this, m; NaN: the deepest",
         minimum=0.0,
         maximum=30.0,
     ),
@@ -171,9 +173,11 @@ class DensityNode(ManagedNode):
         values = self.values()
         for grid in self._grids.values():
             self._grid_publisher.publish(to_message(grid, stamp, values["frame_id"]))
-        shown = values["costmap_draught_m"]
-        classes = [d for d in self._grids if math.isnan(shown) or d <= shown] or list(self._grids)
-        self._costmap_publisher.publish(to_costmap(self._grids[max(classes)], stamp, values["frame_id"]))
+        shown = values["costmap_draught_m"]  # NaN: no class is that deep, so the deepest is shown
+        chosen = experience_class(self._grids, math.inf if math.isnan(shown) else shown)
+        self._costmap_publisher.publish(
+            to_costmap(self._grids[chosen.min_draught_m], stamp, values["frame_id"])
+        )
 
     def _on_get_density_grid(self, request, response):
         if not self.active:
@@ -186,16 +190,14 @@ class DensityNode(ManagedNode):
             )
             return response
         grids = dict(self._grids)  # a run-time rebuild may replace the dict meanwhile
-        fitting = [d for d in grids if d <= request.min_draught]
-        if not fitting:
-            response.success = False
-            response.message = f"no grid for draught {request.min_draught:g} m: classes {sorted(grids)}"
+        chosen = experience_class(grids, request.min_draught)
+        if chosen is None:
+            response.success, response.message = False, "no density grid built"
             return response
-        best = max(fitting)
-        stamp = self.get_clock().now().to_msg()
+        grid = grids[chosen.min_draught_m]
         response.success = True
-        response.grid = to_message(grids[best], stamp, self.values()["frame_id"])
-        response.message = f"grid of vessels >= {best:g} m deep, {grids[best].positions} positions"
+        response.grid = to_message(grid, self.get_clock().now().to_msg(), self.values()["frame_id"])
+        response.message = f"{chosen.describe()}, {grid.positions} positions"
         return response
 
     def _build(self, values: dict) -> tuple[dict[float, DensityGrid], list[str]]:

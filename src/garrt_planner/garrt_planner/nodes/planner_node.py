@@ -359,12 +359,22 @@ class PlannerNode(LifecycleNode):
             return
         with self._lock:
             self._area = area
-            self._grids = {d: in_frame(g, area.frame) for d, g in self._grids.items()}
+            self._grids = self._grids_in_frame(area)
             if self._supervisor is not None:
                 self._supervisor.replan_now()
         self.get_logger().info(
             f"navigable area for draught {area.draught_m:g} m: {area.area_m2 / 1e6:.1f} km2"
         )
+
+    def _grids_in_frame(self, area) -> dict:
+        """The grids received so far, re-projected into a new chart's frame; those it cannot hold dropped."""
+        grids = {}
+        for draught, grid in self._grids.items():
+            try:
+                grids[draught] = in_frame(grid, area.frame)
+            except ValueError as error:
+                self._status.error(f"dropped the density grid of class {draught:g} m: {error}")
+        return grids
 
     def _on_grid(self, msg: DensityGridMsg) -> None:
         try:
@@ -374,7 +384,11 @@ class PlannerNode(LifecycleNode):
             return
         with self._lock:
             if self._area is not None:
-                grid = in_frame(grid, self._area.frame)
+                try:
+                    grid = in_frame(grid, self._area.frame)
+                except ValueError as error:  # a grid the chart's frame cannot hold
+                    self._status.error(f"ignored a density grid: {error}")
+                    return
             self._grids[grid.min_draught_m] = grid
 
     def _on_route(self, msg: Path) -> None:
@@ -465,7 +479,7 @@ class PlannerNode(LifecycleNode):
             supervisor, values = self._supervisor, self._values
             published = None if supervisor is None else supervisor.finished(job.job_id, result)
             if published is not None:
-                counters = {**dataclasses.asdict(supervisor.counters), "tracks": len(self._tracks)}
+                counters = {**dataclasses.asdict(supervisor.counters), **self._tracks.diagnostics()}
         if published is None:
             self.get_logger().warn(
                 f"dropped the result of plan {job.job_id} ({result.status.name}): it came after its "

@@ -118,6 +118,12 @@ PARAMETERS = [
     ParameterSpec("dcpa_max_m", COLREGS.dcpa_max_m, "a target is at risk when DCPA <= this, m", minimum=0.0),
     ParameterSpec("tcpa_max_s", COLREGS.tcpa_max_s, "... and 0 <= TCPA <= this, s", minimum=0.0),
     ParameterSpec(
+        "crossing_ahead_limit_m",
+        COLREGS.crossing_ahead_limit_m,
+        "crossing give-way: never across the target's track less than this ahead of it, m",
+        minimum=0.0,
+    ),
+    ParameterSpec(
         "head_on_bearing_deg",
         COLREGS.head_on_bearing_deg,
         "head-on: target within this of own bow, deg",
@@ -217,6 +223,7 @@ def planner_parameters(values: dict[str, Any]) -> PlannerParameters:
         reciprocal_tolerance_deg=values["reciprocal_tolerance_deg"],
         dcpa_max_m=values["dcpa_max_m"],
         tcpa_max_s=values["tcpa_max_s"],
+        crossing_ahead_limit_m=values["crossing_ahead_limit_m"],
     )
     allowance = values["cross_track_allowance_m"]
     return PlannerParameters(

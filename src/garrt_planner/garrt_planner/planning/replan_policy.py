@@ -10,7 +10,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from garrt_enc.navigable_area import NavigableArea
-from garrt_planner.encounter.colregs import Assessment, side_rules
+from garrt_planner.encounter.colregs import Assessment, ColregsParameters, side_rules
 from garrt_planner.encounter.kinematics import OwnShip, Vessel, wrap_angle
 from garrt_planner.planning.track import fillet_track
 from garrt_planner.search.motion_validator import MotionValidator
@@ -70,6 +70,7 @@ def remaining_path_clear(
     assessments: list[Assessment],
     plan_points: np.ndarray,
     cross_track_allowance_m: float | None = None,
+    colregs: ColregsParameters | None = None,
 ) -> bool:
     """Whether the rest of a plan, sailed from the own ship's state now (its waypoints from the one after
     the nearest to the own ship, turning from its current course), is still a track in safe water at
@@ -80,5 +81,5 @@ def remaining_path_clear(
     if not len(ahead):
         return True
     track = fillet_track(own.position, own.course, ahead, own.turning_radius)
-    validator = MotionValidator(area, own, targets, side_rules(assessments), cross_track_allowance_m)
+    validator = MotionValidator(area, own, targets, side_rules(assessments, colregs or ColregsParameters()), cross_track_allowance_m)
     return track is not None and validator.track_valid(track)

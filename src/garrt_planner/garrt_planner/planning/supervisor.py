@@ -177,6 +177,7 @@ class Supervisor:
                 assessments,
                 self._current_points,
                 self.planner.cross_track_allowance_m,
+                self.planner.colregs,
             ):
                 reason = "the current plan is no longer feasible"
         return reason
