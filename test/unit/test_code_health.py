@@ -52,6 +52,7 @@ ROS_SIDE = {
         "area_message",
         "area_markers",
         "ros_lifecycle",
+        "ros_qos",
         "ros_parameters",
         "ros_runtime",
         "ros_status",

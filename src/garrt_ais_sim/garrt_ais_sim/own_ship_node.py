@@ -27,7 +27,6 @@ import numpy as np
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from rclpy.parameter import Parameter
-from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from rosgraph_msgs.msg import Clock as ClockMsg
 
 from garrt_ais_sim.ais_records import KNOT_M_S
@@ -38,13 +37,10 @@ from garrt_ais_sim.vessel_model import ManoeuvringParameters, OwnShipModel, Ship
 from garrt_enc.local_frame import LocalFrame
 from garrt_enc.navigable_area import DEFAULT_DRAUGHT_M
 from garrt_enc.ros_parameters import ParameterSpec, declare_parameters, parameter_values
+from garrt_enc.ros_qos import LATCHED
 from garrt_enc.ros_runtime import run_node
 from garrt_enc.ros_status import NodeStatus
 from garrt_msgs.msg import NavigableArea, VesselState, WaypointSequence
-
-LATCHED = QoSProfile(
-    depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL
-)
 
 PARAMETERS = [
     ParameterSpec("mmsi", 0, "own ship's MMSI (0: unknown)"),

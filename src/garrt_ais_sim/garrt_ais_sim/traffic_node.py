@@ -21,20 +21,17 @@ from pathlib import Path
 
 import yaml
 from rclpy.node import Node
-from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 
 from garrt_ais_sim.sim_messages import MAP_FRAME, ais_report_message, target_message, time_message
 from garrt_ais_sim.traffic_scenario import TargetSpec, TrafficScenario, targets_from_scenario
 from garrt_enc.errors import InputError
 from garrt_enc.local_frame import LocalFrame
 from garrt_enc.ros_parameters import ParameterSpec, declare_parameters, parameter_values
+from garrt_enc.ros_qos import LATCHED
 from garrt_enc.ros_runtime import run_node
 from garrt_enc.ros_status import NodeStatus
 from garrt_msgs.msg import AisReport, NavigableArea, VesselStateArray
 
-LATCHED = QoSProfile(
-    depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL
-)
 AIS_QUEUE_DEPTH = 100  # a late start sends the reports of the missed time in one burst
 
 PARAMETERS = [

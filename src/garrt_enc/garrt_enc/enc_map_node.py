@@ -16,7 +16,6 @@ import sys
 import time
 
 from rclpy.parameter import Parameter
-from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from visualization_msgs.msg import MarkerArray
 
 from garrt_enc.area_builder import build_navigable_area
@@ -27,12 +26,9 @@ from garrt_enc.local_frame import MAP_FRAME_ID
 from garrt_enc.navigable_area import DEFAULT_CLEARANCE_M, DEFAULT_DRAUGHT_M
 from garrt_enc.ros_lifecycle import ManagedNode
 from garrt_enc.ros_parameters import ParameterSpec
+from garrt_enc.ros_qos import LATCHED
 from garrt_enc.ros_runtime import run_node
 from garrt_msgs.msg import NavigableArea as NavigableAreaMsg
-
-LATCHED = QoSProfile(
-    depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL
-)
 
 PARAMETERS = [
     ParameterSpec(

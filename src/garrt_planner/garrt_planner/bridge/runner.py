@@ -26,11 +26,11 @@ from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.parameter import Parameter
-from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 from rclpy.signals import SignalHandlerOptions
 
 from garrt_enc.area_message import from_message as area_from_message
 from garrt_enc.errors import InputError
+from garrt_enc.ros_qos import LATCHED, LATCHED_GRIDS
 from garrt_msgs.msg import DensityGrid as DensityGridMsg
 from garrt_msgs.msg import NavigableArea, VesselState, VesselStateArray, WaypointSequence
 from garrt_planner.bridge.record import PlanRecord, SimRecord
@@ -41,15 +41,6 @@ from garrt_planner.encounter.colregs import Encounter
 from garrt_planner.nodes.density_message import from_message as grid_from_message
 from garrt_planner.planning.planner import Status
 
-LATCHED = QoSProfile(
-    depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL
-)
-LATCHED_GRIDS = QoSProfile(
-    history=HistoryPolicy.KEEP_LAST,
-    depth=16,
-    reliability=ReliabilityPolicy.RELIABLE,
-    durability=DurabilityPolicy.TRANSIENT_LOCAL,
-)
 CHART_TIMEOUT_S = 180.0  # wall time for the navigable area of a large chart
 DENSITY_TIMEOUT_S = 300.0
 DISCOVERY_TIMEOUT_S = 30.0  # discovery between processes sometimes takes 2-3 s; allow for load

@@ -21,12 +21,12 @@ from pathlib import Path
 
 from nav_msgs.msg import OccupancyGrid
 from rclpy.parameter import Parameter
-from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
 from garrt_ais_sim.ais_records import KNOT_M_S
 from garrt_enc.local_frame import MAP_FRAME_ID
 from garrt_enc.ros_lifecycle import ManagedNode
 from garrt_enc.ros_parameters import ParameterSpec
+from garrt_enc.ros_qos import LATCHED, LATCHED_GRIDS
 from garrt_enc.ros_runtime import run_node
 from garrt_msgs.msg import DensityGrid as DensityGridMsg
 from garrt_msgs.srv import GetDensityGrid
@@ -38,15 +38,6 @@ from garrt_planner.nodes.density_message import MAX_RESOLUTION_M, MIN_RESOLUTION
 
 MAX_CLASSES = 16
 MAX_SOG_KN = 102.2  # the largest speed an AIS position report can carry
-LATCHED_GRIDS = QoSProfile(
-    history=HistoryPolicy.KEEP_LAST,
-    depth=MAX_CLASSES,
-    reliability=ReliabilityPolicy.RELIABLE,
-    durability=DurabilityPolicy.TRANSIENT_LOCAL,
-)
-LATCHED = QoSProfile(
-    depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL
-)
 CORE_DEFAULTS = DensityParams(bbox_deg=(-1.0, -1.0, 1.0, 1.0))  # for its defaults only
 
 PARAMETERS = [

@@ -46,6 +46,7 @@ from visualization_msgs.msg import MarkerArray
 from garrt_enc.area_message import from_message as area_from_message
 from garrt_enc.navigable_area import NavigableArea
 from garrt_enc.ros_parameters import check_values, declare_parameters, parameter_values
+from garrt_enc.ros_qos import LATCHED, LATCHED_GRIDS
 from garrt_enc.ros_runtime import run_node
 from garrt_enc.ros_status import NodeStatus
 from garrt_msgs.action import ComputeEvasivePath
@@ -78,15 +79,6 @@ from garrt_planner.planning.supervisor import (
 )
 from garrt_planner.planning.track import track_polyline
 
-LATCHED = QoSProfile(
-    depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL
-)
-LATCHED_GRIDS = QoSProfile(
-    history=HistoryPolicy.KEEP_LAST,
-    depth=16,
-    reliability=ReliabilityPolicy.RELIABLE,
-    durability=DurabilityPolicy.TRANSIENT_LOCAL,
-)
 # SensorDataQoS, deeper: a best-effort subscription hears best-effort and reliable publishers alike.
 AIS_REPORTS = QoSProfile(
     history=HistoryPolicy.KEEP_LAST,

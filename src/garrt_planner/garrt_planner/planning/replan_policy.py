@@ -81,5 +81,7 @@ def remaining_path_clear(
     if not len(ahead):
         return True
     track = fillet_track(own.position, own.course, ahead, own.turning_radius)
-    validator = MotionValidator(area, own, targets, side_rules(assessments, colregs or ColregsParameters()), cross_track_allowance_m)
+    validator = MotionValidator(
+        area, own, targets, side_rules(assessments, colregs or ColregsParameters()), cross_track_allowance_m
+    )
     return track is not None and validator.track_valid(track)
