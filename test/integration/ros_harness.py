@@ -166,6 +166,20 @@ def plan_when_ready(probe: Probe, request, timeout_s: float = 60.0):
     return reply
 
 
+def wait_for_status(probe: Probe, accept: Callable, timeout_s: float = 60.0):
+    """The first diagnostic status on /diagnostics that `accept` takes."""
+    from diagnostic_msgs.msg import DiagnosticArray
+
+    array = probe.wait_for_message(
+        DiagnosticArray,
+        "/diagnostics",
+        qos=10,
+        timeout_s=timeout_s,
+        accept=lambda a: any(accept(s) for s in a.status),
+    )
+    return next(s for s in array.status if accept(s))
+
+
 def set_parameters(probe: Probe, node_name: str, **values: Any) -> list:
     """Set parameters on a running node through its set_parameters service; returns the results."""
     from rcl_interfaces.srv import SetParameters

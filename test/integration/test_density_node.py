@@ -7,28 +7,17 @@ import math
 
 import numpy as np
 import pytest
-from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
+from diagnostic_msgs.msg import DiagnosticStatus
 from nav_msgs.msg import OccupancyGrid
 
 from data_paths import shared_data
 from garrt_msgs.msg import DensityGrid
 from garrt_msgs.srv import GetDensityGrid
-from ros_harness import LATCHED, change_state, lifecycle_state, set_parameters
+from ros_harness import LATCHED, change_state, lifecycle_state, set_parameters, wait_for_status
 
 pytestmark = pytest.mark.integration
 # Kattegat off Gothenburg: the drifting 9.4 m vessel plus the traffic of the 5-minute DMA sample.
 KATTEGAT = [11.0, 57.45, 11.7, 58.1]
-
-
-def _status(probe, accept) -> DiagnosticStatus:
-    array = probe.wait_for_message(
-        DiagnosticArray,
-        "/diagnostics",
-        qos=10,
-        timeout_s=60,
-        accept=lambda a: any(accept(s) for s in a.status),
-    )
-    return next(s for s in array.status if accept(s))
 
 
 def test_grids_reach_a_late_subscriber_and_the_service_picks_the_class(launch, probe, tmp_path):
@@ -48,7 +37,7 @@ def test_grids_reach_a_late_subscriber_and_the_service_picks_the_class(launch, p
             "cache_dir": str(tmp_path / "cache"),
         },
     )
-    _status(probe, lambda s: s.name.startswith("density_node") and s.level == DiagnosticStatus.OK)
+    wait_for_status(probe, lambda s: s.name.startswith("density_node") and s.level == DiagnosticStatus.OK)
 
     received = probe.collect(
         DensityGrid,
@@ -101,7 +90,7 @@ def test_bad_input_fails_configure_and_bad_parameters_are_refused(launch, probe,
         activate=False,
     )
     assert not change_state(probe, "density_node", "configure")
-    error = _status(probe, lambda s: s.level == DiagnosticStatus.ERROR)
+    error = wait_for_status(probe, lambda s: s.level == DiagnosticStatus.ERROR)
     assert error.message.startswith("configure failed") and "missing.nmea" in error.message
     assert lifecycle_state(probe, "density_node") == "unconfigured"
 
@@ -109,7 +98,7 @@ def test_bad_input_fails_configure_and_bad_parameters_are_refused(launch, probe,
     garbage.write_text("!AIVDM,1,1,,A,garbage*00\nnot ais at all\n")
     assert set_parameters(probe, "density_node", ais_paths=[str(garbage)])[0].successful
     assert not change_state(probe, "density_node", "configure")
-    _status(probe, lambda s: s.level == DiagnosticStatus.ERROR and "no AIS positions" in s.message)
+    wait_for_status(probe, lambda s: s.level == DiagnosticStatus.ERROR and "no AIS positions" in s.message)
 
     refusals = {
         "bbox": [11.0, 57.45, 11.7],

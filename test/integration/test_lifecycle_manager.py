@@ -4,25 +4,14 @@ refuses to configure stops the bring-up with its name, and the manager says so."
 from __future__ import annotations
 
 import pytest
-from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
+from diagnostic_msgs.msg import DiagnosticStatus
 from std_srvs.srv import Trigger
 
 from garrt_msgs.msg import NavigableArea
 from garrt_msgs.srv import ManageLifecycleNodes
-from ros_harness import LATCHED, lifecycle_state
+from ros_harness import LATCHED, lifecycle_state, wait_for_status
 
 pytestmark = pytest.mark.integration
-
-
-def _status(probe, accept) -> DiagnosticStatus:
-    array = probe.wait_for_message(
-        DiagnosticArray,
-        "/diagnostics",
-        qos=10,
-        timeout_s=60,
-        accept=lambda a: any(accept(s) for s in a.status),
-    )
-    return next(s for s in array.status if accept(s))
 
 
 def test_autostart_then_reset_and_startup_again(launch, probe):
@@ -53,11 +42,13 @@ def test_a_node_refusing_to_configure_stops_the_bring_up(launch, probe, tmp_path
     launch(
         "garrt_planner", "lifecycle_manager", parameters={"node_names": ["enc_map_node"], "autostart": True}
     )
-    manager = _status(
+    manager = wait_for_status(
         probe, lambda s: s.name.startswith("lifecycle_manager") and s.level == DiagnosticStatus.ERROR
     )
     assert "enc_map_node refused to configure" in manager.message
-    node = _status(probe, lambda s: s.name.startswith("enc_map_node") and s.level == DiagnosticStatus.ERROR)
+    node = wait_for_status(
+        probe, lambda s: s.name.startswith("enc_map_node") and s.level == DiagnosticStatus.ERROR
+    )
     assert "missing.000" in node.message
     assert lifecycle_state(probe, "enc_map_node") == "unconfigured"
     assert not probe.call(Trigger, "/lifecycle_manager/is_active", Trigger.Request()).success
