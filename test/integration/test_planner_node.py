@@ -226,8 +226,18 @@ def test_new_draught_gives_a_new_area_and_a_new_plan(launch, probe):
 
 def test_malformed_messages_leave_the_node_up(launch, probe):
     scenario, from_message = _scenario("chesapeake_head_on")
+    from garrt_enc.local_frame import LocalFrame
+    from garrt_msgs.msg import Waypoint
+    from garrt_msgs.srv import PlanPath
+
     planner = _start(launch, probe, scenario)
     area = probe.wait_for_message(NavigableArea, "navigable_area", timeout_s=60)
+    # the planner has the good area before the bad ones come (a latched depth-1 queue keeps the last)
+    frame = LocalFrame(area.origin_latitude, area.origin_longitude)
+    goal_east, goal_north = frame.to_local(scenario.goal[1], scenario.goal[0])
+    ready = PlanPath.Request(own_ship=_state(scenario.own_ship, frame, 0),
+                             goal=Waypoint(north=float(goal_north), east=float(goal_east)))  # fmt: skip
+    assert plan_when_ready(probe, ready).plan.status != WaypointSequence.NO_CHART
     bad_area = NavigableArea(ring_east=[0.0, 1.0], ring_north=[0.0], ring_lengths=[5], ring_is_hole=[False])
     area_pub = probe.node.create_publisher(NavigableArea, "navigable_area", LATCHED)
     own_pub = probe.node.create_publisher(VesselState, "own_ship/state", 10)
