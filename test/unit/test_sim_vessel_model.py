@@ -13,7 +13,7 @@ from garrt_ais_sim.vessel_model import (
     ShipState,
     angle_difference,
     propagate_constant_velocity,
-    wrap_angle,
+    wrap_course,
 )
 
 
@@ -92,7 +92,7 @@ def test_constant_velocity_propagation_is_vectorised() -> None:
 
 
 def test_angles_wrap() -> None:
-    assert wrap_angle(-0.1) == pytest.approx(2 * math.pi - 0.1)
-    assert wrap_angle(2 * math.pi) == 0.0
+    assert wrap_course(-0.1) == pytest.approx(2 * math.pi - 0.1)
+    assert wrap_course(2 * math.pi) == 0.0
     assert angle_difference(math.radians(10), math.radians(350)) == pytest.approx(math.radians(20))
     assert angle_difference(math.radians(350), math.radians(10)) == pytest.approx(math.radians(-20))

@@ -25,7 +25,7 @@ from typing import NamedTuple
 import numpy as np
 
 from garrt_ais_sim.track_geometry import Arc, Element, Segment, waypoint_track
-from garrt_ais_sim.vessel_model import wrap_angle
+from garrt_ais_sim.vessel_model import wrap_course
 
 # Consecutive waypoints closer than this make a leg without a direction: they are merged.
 MIN_LEG_LENGTH_M = 1e-3
@@ -123,7 +123,7 @@ class LosController:
         self._last_point = np.array(rows[-1][:2])
         if len(rows) == 1:  # every waypoint at one spot, the ship there or not
             self._elements, self._targets, self._active = [], [index[0]], 0
-            self._last_course = wrap_angle(math.atan2(rows[0][1] - east, rows[0][0] - north))
+            self._last_course = wrap_course(math.atan2(rows[0][1] - east, rows[0][0] - north))
             return
         self._elements = waypoint_track(np.array(rows))
         self._targets = _element_targets(self._elements, np.array(rows), index)
@@ -142,7 +142,7 @@ class LosController:
         p = np.array([north, east])
         if not self._elements:  # one spot: head for it
             if not self._finished:
-                self._last_course = wrap_angle(
+                self._last_course = wrap_course(
                     math.atan2(self._last_point[1] - east, self._last_point[0] - north)
                 )
             return self._progress(self._last_course, 0.0, 0.0, p, 0.0)
@@ -160,7 +160,7 @@ class LosController:
         if self._finished:
             course = self._last_course
         else:
-            course = wrap_angle(course_along + math.atan(-cross_track / self.lookahead_m))
+            course = wrap_course(course_along + math.atan(-cross_track / self.lookahead_m))
             feedforward = speed * self._curvature_ahead(along + speed * self.turn_lead_s)
         self._last_course = course
         remaining = max(element.length - along, 0.0) + sum(

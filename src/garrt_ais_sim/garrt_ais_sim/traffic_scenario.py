@@ -31,7 +31,7 @@ from garrt_ais_sim.vessel_model import (
     OwnShipModel,
     ShipState,
     propagate_constant_velocity,
-    wrap_angle,
+    wrap_course,
 )
 from garrt_enc.errors import InputError
 from garrt_enc.local_frame import LocalFrame
@@ -168,7 +168,7 @@ def targets_from_scenario(entries: object, frame: LocalFrame, where: str = "targ
                 mmsi=mmsi,
                 north=north,
                 east=east,
-                course=wrap_angle(_number(entry, "course_deg", at) * DEG),
+                course=wrap_course(_number(entry, "course_deg", at) * DEG),
                 speed=speed_kn * KNOT_M_S,
                 length=length_m,
                 route=tuple(route),

@@ -32,8 +32,8 @@ MIN_COURSE_TIME_CONSTANT_S = 5.0
 MAX_SUBSTEP_S = 0.5
 
 
-def wrap_angle(angle: float) -> float:
-    """An angle in [0, 2 pi)."""
+def wrap_course(angle: float) -> float:
+    """A course in [0, 2 pi) (encounter.kinematics.wrap_angle gives a signed angle in [-pi, pi))."""
     wrapped = math.fmod(angle, TWO_PI)
     return wrapped + TWO_PI if wrapped < 0.0 else wrapped
 
@@ -87,7 +87,7 @@ class OwnShipModel:
         if state.speed < 0.0:
             raise ValueError(f"own-ship speed must be >= 0, got {state.speed}")
         self.parameters = parameters
-        self.state = replace(state, course=wrap_angle(state.course))
+        self.state = replace(state, course=wrap_course(state.course))
 
     @property
     def max_yaw_rate(self) -> float:
@@ -124,7 +124,7 @@ class OwnShipModel:
             yaw_rate = mean_rate = demand
         turn = mean_rate * h
         north, east = _arc(s.north, s.east, s.course, s.speed * h, turn)
-        self.state = ShipState(north, east, wrap_angle(s.course + turn), s.speed, yaw_rate)
+        self.state = ShipState(north, east, wrap_course(s.course + turn), s.speed, yaw_rate)
 
 
 def _arc(north: float, east: float, course: float, distance: float, turn: float) -> tuple[float, float]:
