@@ -2,9 +2,12 @@
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import pytest
 from planner_fixtures import assert_verified, channel_area, lane_density, own_ship, params, problem, target
+from scipy.integrate import quad
 
 from garrt_planner.planning.planner import Status, plan
 from garrt_planner.search.exact_shortest_path import shortest_path
@@ -15,6 +18,7 @@ from garrt_planner.search.motion_validator import (
 )
 from garrt_planner.search.objective import grounding_aware_objective
 from garrt_planner.search.shortcut import path_cost
+from garrt_planner.search.steering import Curves
 
 
 def _margin(own) -> float:
@@ -68,6 +72,33 @@ def test_density_pulls_the_path_into_the_lane():
     assert shortest.length_m < weighted.length_m
     objective, validator = grounding_aware_objective(1.0, 0.2, density), MotionValidator(area, prob.own_ship)
     assert path_cost(weighted.track, validator, objective) < path_cost(shortest.track, validator, objective)
+
+
+def test_cost_is_w1_times_the_integral_of_one_minus_f_plus_w2_times_the_length():
+    """Against the integral of the lane's own formula, F = exp(-(e - lane)^2 / (2 sigma^2)), by quad,
+    along a track written out here: from (100, 100) heading north, a 90-degree turn to starboard of
+    radius 500 m (centre 500 m east of the start), then 1,000 m straight east across the lane."""
+    area = channel_area(island=False)
+    lane, sigma, w1, w2, radius = 500.0, 150.0, 2.0, 0.5, 500.0
+    objective = grounding_aware_objective(w1, w2, lane_density(area, lane, sigma))
+    track = Curves(np.array([[100.0, 100.0]]), np.array([0.0]), np.array([[1.0, math.pi / 2, 1000.0, 1.0, 0.0]]),
+                   radius)  # fmt: skip
+
+    def discomfort(east: float) -> float:
+        return 1.0 - math.exp(-0.5 * ((east - lane) / sigma) ** 2)
+
+    centre_east = 100.0 + radius
+    turn = (
+        quad(lambda a: discomfort(centre_east - radius * math.cos(a)), 0.0, math.pi / 2, limit=200)[0]
+        * radius
+    )
+    straight = quad(lambda e: discomfort(e), centre_east, centre_east + 1000.0, limit=200)[0]
+    length = radius * math.pi / 2 + 1000.0
+    expected = w1 * (turn + straight) + w2 * length
+    cost = path_cost(track, MotionValidator(area, own_ship()), objective)
+    # the grid samples the lane every 25 m and interpolates bilinearly: F within 0.4 % of its formula
+    assert cost == pytest.approx(expected, rel=2e-3)
+    assert cost < (w1 + w2) * length - 500.0
 
 
 def test_cost_weights_are_checked():

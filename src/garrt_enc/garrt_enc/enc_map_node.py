@@ -17,7 +17,6 @@ import sys
 import time
 
 from rclpy.parameter import Parameter
-from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from std_msgs.msg import Float64
 from visualization_msgs.msg import MarkerArray
 
@@ -29,6 +28,7 @@ from garrt_enc.local_frame import MAP_FRAME_ID
 from garrt_enc.navigable_area import DEFAULT_DRAUGHT_M
 from garrt_enc.ros_lifecycle import ManagedNode
 from garrt_enc.ros_parameters import ParameterSpec
+from garrt_enc.ros_qos import LATCHED
 from garrt_enc.ros_runtime import run_node
 from garrt_enc.under_keel import (
     UNDER_KEEL_CHOICES,
@@ -39,10 +39,6 @@ from garrt_enc.under_keel import (
     under_keel_from_values,
 )
 from garrt_msgs.msg import NavigableArea as NavigableAreaMsg
-
-LATCHED = QoSProfile(
-    depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL
-)
 
 PARAMETERS = [
     ParameterSpec(

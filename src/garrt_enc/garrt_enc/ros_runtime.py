@@ -22,15 +22,19 @@ def _raise_keyboard_interrupt(signum, frame) -> None:
 
 
 def run_node(
-    make_node: Callable[[], Node], args: list[str] | None = None, executor: Executor | None = None
+    make_node: Callable[[], Node],
+    args: list[str] | None = None,
+    executor: Executor | None = None,
+    threads: int = 2,
 ) -> int:
     """Create the node, spin it until interrupted, then destroy it and shut rclpy down.
 
-    A parameter given at start-up with the wrong type or out of its range ends the process with
-    exit code 2 and a one-line reason."""
+    Without an executor it spins on a MultiThreadedExecutor of `threads` threads. A parameter given
+    at start-up with the wrong type or out of its range ends the process with exit code 2 and a
+    one-line reason."""
     rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.SIGINT)
     signal.signal(signal.SIGTERM, _raise_keyboard_interrupt)
-    executor = executor or MultiThreadedExecutor(num_threads=2)
+    executor = executor or MultiThreadedExecutor(num_threads=threads)
     node = None
     code = 0
     try:

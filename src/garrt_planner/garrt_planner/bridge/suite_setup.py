@@ -41,7 +41,7 @@ if TYPE_CHECKING:
     from garrt_enc.chart_reader import ChartData
 
 # The lifecycle nodes of the suite, in bring-up order, and the node that brings them up.
-MANAGED_NODES = ("enc_map_node", "density_node")
+MANAGED_NODES = ("enc_map_node", "density_node", "planner_node")
 LIFECYCLE_MANAGER = "lifecycle_manager"
 HISTORY_FILE = "historical_ais.nmea"  # generated historical AIS of a synthetic chart, in the output directory
 DENSITY_CACHE = "density_cache"  # density_node's grid cache, in the output directory
@@ -165,12 +165,17 @@ def planner_parameters(scenario: Scenario) -> dict[str, Any]:
         "own_length_m": float(own.length_m),
         "own_draught_m": float(own.draught_m),
         "own_turning_radius_m": float(own.turning_radius_m),
+        "own_beam_m": float(own.beam_m) if own.beam_m is not None else math.nan,
+        "own_yaw_time_constant_s": yaw_time_constant(own),  # as own_ship_node's ship model has it
         "w1": float(planner["w1"]),
         "w2": float(planner["w2"]),
         "time_budget_s": float(planner["time_budget_s"]),
         "max_iterations": int(planner["max_iterations"]),
         "step_m": float(planner["step_m"]),
         "seed": int(planner["seed"]),
+        "cross_track_allowance_m": math.nan
+        if planner["cross_track_allowance_m"] is None
+        else float(planner["cross_track_allowance_m"]),
         "nominal_route_latlon": [float(v) for point in route_latlon(scenario) for v in point],
     }
 

@@ -1,5 +1,5 @@
-"""RViz markers of a plan: the path, each waypoint's acceptance circle, the target domains now,
-the status message (with the under-keel terms of the water) at the path's start, and optionally the
+"""RViz markers of a plan: the track sailed, each waypoint's acceptance circle, the target domains now,
+the status message (with the under-keel terms of the water) at the track's start, and optionally the
 search tree. x = east, y = north (REP-103)."""
 
 from __future__ import annotations
@@ -8,7 +8,7 @@ import math
 
 import numpy as np
 from geometry_msgs.msg import Point
-from std_msgs.msg import ColorRGBA
+from std_msgs.msg import ColorRGBA, Header
 from visualization_msgs.msg import Marker, MarkerArray
 
 from garrt_planner.encounter.kinematics import Vessel
@@ -24,10 +24,8 @@ STATUS_TEXT = ColorRGBA(r=0.9, g=0.2, b=0.1, a=1.0)
 STATUS_TEXT_HEIGHT_M = 80.0
 
 
-def _marker(ns: str, marker_id: int, kind: int, color: ColorRGBA, width: float, stamp) -> Marker:
-    marker = Marker(ns=ns, id=marker_id, type=kind, action=Marker.ADD, color=color)
-    marker.header.frame_id = "map"
-    marker.header.stamp = stamp
+def _marker(ns: str, marker_id: int, kind: int, color: ColorRGBA, width: float, header: Header) -> Marker:
+    marker = Marker(header=header, ns=ns, id=marker_id, type=kind, action=Marker.ADD, color=color)
     marker.pose.orientation.w = 1.0
     marker.scale.x = width
     return marker
@@ -42,28 +40,32 @@ def _circle(east: float, north: float, radius: float, vertices: int = 36) -> np.
     return np.column_stack([east + radius * np.sin(angles), north + radius * np.cos(angles)])
 
 
-def plan_markers(result: PlanResult, targets: list[Vessel], stamp, with_tree: bool = False) -> MarkerArray:
+def plan_markers(
+    result: PlanResult, targets: list[Vessel], stamp, frame_id: str, with_tree: bool = False
+) -> MarkerArray:
+    header = Header(stamp=stamp, frame_id=frame_id)
     markers = [Marker(action=Marker.DELETEALL)]
     if result.track is not None:  # the track the ship sails, turns included
-        path = _marker("plan/path", 0, Marker.LINE_STRIP, PATH, 8.0, stamp)
-        path.points = _points(track_polyline(result.track))
+        path = _marker("plan/path", 0, Marker.LINE_STRIP, PATH, 8.0, header)
+        polyline = track_polyline(result.track)
+        path.points = _points(polyline)
         markers.append(path)
         for k, waypoint in enumerate(result.waypoints):
-            circle = _marker("plan/acceptance", k, Marker.LINE_STRIP, ACCEPTANCE, 3.0, stamp)
+            circle = _marker("plan/acceptance", k, Marker.LINE_STRIP, ACCEPTANCE, 3.0, header)
             circle.points = _points(_circle(waypoint.east, waypoint.north, waypoint.acceptance_radius))
             markers.append(circle)
-        status = _marker("plan/status", 0, Marker.TEXT_VIEW_FACING, STATUS_TEXT, 1.0, stamp)
+        status = _marker("plan/status", 0, Marker.TEXT_VIEW_FACING, STATUS_TEXT, 1.0, header)
         status.scale.z = STATUS_TEXT_HEIGHT_M
         status.text = f"{result.status.name}: {result.message}"
-        status.pose.position.x, status.pose.position.y = (float(v) for v in result.points[0])
+        status.pose.position.x, status.pose.position.y = (float(v) for v in polyline[0])
         markers.append(status)
     for k, target in enumerate(targets):
-        domain = _marker("plan/target_domains", k, Marker.LINE_STRIP, DOMAIN, 4.0, stamp)
+        domain = _marker("plan/target_domains", k, Marker.LINE_STRIP, DOMAIN, 4.0, header)
         domain.points = _points(np.asarray(domain_polygon(target, 0.0).exterior.coords))
         markers.append(domain)
     search = result.search
     if with_tree and search is not None and search.tree_positions is not None:
-        tree = _marker("plan/tree", 0, Marker.LINE_LIST, TREE, 1.5, stamp)
+        tree = _marker("plan/tree", 0, Marker.LINE_LIST, TREE, 1.5, header)
         children = np.flatnonzero(search.tree_parents >= 0)
         segments = np.stack(
             [search.tree_positions[search.tree_parents[children]], search.tree_positions[children]], 1

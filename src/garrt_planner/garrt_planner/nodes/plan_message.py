@@ -1,8 +1,14 @@
-"""Translations between garrt_msgs and the planner core: vessel states in, waypoint sequences out."""
+"""Translations between messages and the planner core: vessel states in; waypoint sequences and the
+track sailed as nav_msgs/Path out."""
 
 from __future__ import annotations
 
 import math
+
+import numpy as np
+from geometry_msgs.msg import PoseStamped
+from nav_msgs.msg import Path
+from std_msgs.msg import Header
 
 from garrt_msgs.msg import VesselState, Waypoint, WaypointSequence
 from garrt_planner.encounter.kinematics import OwnShip, Vessel
@@ -13,24 +19,33 @@ def vessel_from_message(msg: VesselState) -> Vessel:
     return Vessel(msg.east, msg.north, msg.course, msg.speed, msg.length, int(msg.mmsi))
 
 
+PATH_CHORD_ERROR_M = 0.5  # the Path's chords of each turn stay this close to the arc sailed
+
+
 def own_ship_from_message(
-    msg: VesselState, length_m: float, draught_m: float, turning_radius_m: float
+    msg: VesselState,
+    length_m: float,
+    draught_m: float,
+    turning_radius_m: float,
+    beam_m: float = math.nan,
+    yaw_time_constant_s: float = math.nan,
 ) -> OwnShip:
-    """The own ship; its length and draught from the message when given there, else the parameters."""
-    length = msg.length if math.isfinite(msg.length) and msg.length > 0 else length_m
-    draught = msg.draught if math.isfinite(msg.draught) and msg.draught > 0 else draught_m
-    return OwnShip(
-        msg.east, msg.north, msg.course, msg.speed, length, int(msg.mmsi), draught, turning_radius_m
-    )
+    """The own ship; its length, draught and beam from the message when given there, else the
+    parameters (NaN: not given; a beam or yaw time constant given nowhere comes from the length)."""
+
+    def given(value: float) -> bool:
+        return math.isfinite(value) and value > 0
+
+    length = msg.length if given(msg.length) else length_m
+    draught = msg.draught if given(msg.draught) else draught_m
+    beam = msg.beam if given(msg.beam) else beam_m if given(beam_m) else None
+    yaw = yaw_time_constant_s if math.isfinite(yaw_time_constant_s) else None
+    return OwnShip(msg.east, msg.north, msg.course, msg.speed, length, int(msg.mmsi), draught,
+                   turning_radius_m, beam, yaw)  # fmt: skip
 
 
-def waypoint_sequence(result: PlanResult, stamp=None) -> WaypointSequence:
-    msg = WaypointSequence()
-    msg.header.frame_id = "map"
-    if stamp is not None:
-        msg.header.stamp = stamp
-    msg.status = int(result.status)
-    msg.message = result.message
+def waypoint_sequence(result: PlanResult, stamp, frame_id: str) -> WaypointSequence:
+    msg = status_only(result.status, result.message, stamp, frame_id)
     msg.encounter = int(result.encounter)
     msg.target_mmsi = int(result.target_mmsi)
     msg.waypoints = [
@@ -46,9 +61,22 @@ def waypoint_sequence(result: PlanResult, stamp=None) -> WaypointSequence:
     return msg
 
 
-def status_only(status: int, message: str, stamp=None) -> WaypointSequence:
-    msg = WaypointSequence(status=status, message=message)
-    msg.header.frame_id = "map"
-    if stamp is not None:
-        msg.header.stamp = stamp
+def status_only(status: int, message: str, stamp, frame_id: str) -> WaypointSequence:
+    msg = WaypointSequence(status=int(status), message=message)
+    msg.header.frame_id = frame_id
+    msg.header.stamp = stamp
     return msg
+
+
+def path_message(points: np.ndarray, header: Header) -> Path:
+    """The points as nav_msgs/Path (REP-103: x = east, y = north), each pose facing along the chord
+    that leaves it (the last along the one that ends there); no poses without points."""
+    path = Path(header=header)
+    for k, (east, north) in enumerate(points):
+        a, b = (k, k + 1) if k + 1 < len(points) else (k - 1, k)
+        yaw = math.atan2(points[b][1] - points[a][1], points[b][0] - points[a][0]) if a >= 0 else 0.0
+        pose = PoseStamped(header=header)
+        pose.pose.position.x, pose.pose.position.y = float(east), float(north)
+        pose.pose.orientation.z, pose.pose.orientation.w = math.sin(yaw / 2.0), math.cos(yaw / 2.0)
+        path.poses.append(pose)
+    return path

@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import math
 import time
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from enum import IntEnum
 
@@ -95,6 +96,9 @@ class PlanningProblem:
     nominal_route: list[tuple[float, float]] | None = None  # (east, north) points, used for NO_RISK/STAND_ON
     plan_without_risk: bool = False  # search a route even when no target is at risk
     held_encounters: dict[int, Encounter] = field(default_factory=dict)  # by MMSI: see colregs.assess
+    # The targets already assessed (one per target, in order), so a caller that decided to plan on
+    # an assessment plans on that same one; None: plan() assesses them.
+    assessments: list[Assessment] | None = None
 
 
 @dataclass
@@ -174,17 +178,21 @@ def _with_track(result: PlanResult, problem: PlanningProblem, track: Curves, val
 
 
 def plan(
-    problem: PlanningProblem, params: PlannerParameters = PlannerParameters(), sampler: Sampler | None = None
+    problem: PlanningProblem,
+    params: PlannerParameters = PlannerParameters(),
+    sampler: Sampler | None = None,
+    stop: Callable[[int, float], bool] | None = None,
 ) -> PlanResult:
     """Plan an evasive path (or say why there is none); planning_time_s is the wall time of it all.
 
-    `sampler`: the search's uniform sampler of the water (default: `params.sampler` of the area)."""
+    `sampler`: the search's uniform sampler of the water (default: `params.sampler` of the area).
+    `stop(iterations, best cost)` is asked during the search, where its deadline is: True ends it."""
     start = time.perf_counter()
     budget = params.search.time_budget_s
     # Set-up and search end before the last SHORTENING_SHARE of the budget, shortening at the budget:
     # only the final checks run past it.
     deadlines = (start + budget * (1.0 - SHORTENING_SHARE), start + budget) if budget else (None, None)
-    result = _plan(problem, params, sampler, *deadlines)
+    result = _plan(problem, params, sampler, *deadlines, stop)
     if not result.density_used and result.status != Status.INVALID_INPUT:
         reason = "no density" if problem.density is None else "w1 = 0"
         result.message += f" ({reason}: w1 has no effect, cost = w2 * length)"
@@ -242,7 +250,7 @@ def _refusal(problem: PlanningProblem, validator: MotionValidator) -> tuple[Stat
 def _validator(problem: PlanningProblem, params: PlannerParameters, assessments: list[Assessment]) -> tuple[MotionValidator, np.ndarray]:  # fmt: skip
     """The problem's validator with the domain margin (none when the own ship is already within it),
     and the indices of the targets whose comfort zone the own ship is in now."""
-    own, targets, rules = problem.own_ship, list(problem.targets), side_rules(assessments)
+    own, targets, rules = problem.own_ship, list(problem.targets), side_rules(assessments, params.colregs)
     allowance = params.cross_track_allowance_m
     plain = MotionValidator(problem.area, own, targets, rules, allowance)
     start_body = plain.target_set.body_points(np.array([[own.east, own.north]]), np.zeros(1))
@@ -258,12 +266,17 @@ def _plan(
     sampler: Sampler | None,
     search_deadline: float | None,
     shortening_deadline: float | None,
+    stop: Callable[[int, float], bool] | None = None,
 ) -> PlanResult:
     problem_error = validate(problem)
     if problem_error:
         return PlanResult(Status.INVALID_INPUT, problem_error)
     objective = grounding_aware_objective(params.w1, params.w2, problem.density)
-    assessments = assess(problem.own_ship, problem.targets, params.colregs, problem.held_encounters)
+    assessments = problem.assessments
+    if assessments is None:
+        assessments = assess(problem.own_ship, problem.targets, params.colregs, problem.held_encounters)
+    elif [a.target for a in assessments] != list(problem.targets):
+        return PlanResult(Status.INVALID_INPUT, "the assessments given are not of the problem's targets")
     result = PlanResult(Status.SUCCESS, "", assessments, density_used=objective.uses_density)
     validator, inside = _validator(problem, params, assessments)
     result.turning_radius_m, result.lateral_margin_m = (
@@ -302,7 +315,7 @@ def _plan(
         return result
     search_sampler = InformedSampler(sampler or SAMPLERS[params.sampler](problem.area), problem.area)
     search = RRTStar(validator, objective, search_sampler, problem.goal, params.search, _root(reaction))
-    search = search.run(search_deadline)
+    search = search.run(search_deadline, stop)
     result.search, result.iterations = search, search.iterations
     result.first_solution_s, result.trace = search.first_solution_s, search.trace
     if search.path is None:

@@ -1,7 +1,8 @@
 """An independent check of a plan against the raw chart and the targets' motion.
 
 It shares only the rule definitions with the planner (draught + clearance, the 8 L x 3.2 L domain,
-the encounter sectors), never its geometry or closed forms:
+the numbers of `ColregsParameters`, the names of `Encounter`), never its geometry, closed forms or
+classification:
 - the track is rebuilt from the waypoints alone, by the contract of garrt_msgs/WaypointSequence
   (garrt_ais_sim.track_geometry: straight legs, fillets from each wheel-over point), not from the
   planner's curves; the first leg must lie along the own ship's course (no turn on the spot), each
@@ -9,8 +10,11 @@ the encounter sectors), never its geometry or closed forms:
 - the navigable area is rebuilt from the chart WITHOUT simplification, and the hull swept along the
   track (half the beam to each side) must lie inside it: the worst excursion and the least clearance
   are measured, and the charted depth under the track is read from the raw depth areas;
-- the own ship's position is sampled densely in time (`TIME_STEP_S`) along the track against every
-  target's ellipse and passing side;
+- the own ship and the targets come from the scenario's own lat/lon, degrees and knots; each
+  target's COLREGs obligation is decided here with the verifier's own geometry from rules 13-15
+  (`encounter_by_the_rules`), a NO_RISK or STAND_ON status must be what the rules give, and the own
+  ship's position is sampled densely in time (`TIME_STEP_S`) along the track against every target's
+  ellipse (`check_domains`) and the give-way targets' passing sides (`check_sides`);
 - with `simulate`, the simulated own ship of garrt_ais_sim follows the waypoints: its hull must stay
   in the safe water and its track within the plan's cross-track allowance of the planned track.
 """
@@ -24,6 +28,7 @@ import numpy as np
 import shapely
 from shapely.geometry.base import BaseGeometry
 
+from garrt_ais_sim.ais_records import KNOT_M_S
 from garrt_ais_sim.own_ship_simulation import sail, simulated_ship
 from garrt_ais_sim.track_geometry import sample_track, waypoint_track
 from garrt_ais_sim.vessel_model import ShipState
@@ -31,10 +36,10 @@ from garrt_enc.chart_reader import ChartData
 from garrt_enc.charted_depth import depths_at, nearest_distances
 from garrt_enc.local_frame import LocalFrame
 from garrt_enc.navigable_area import NavigableArea
-from garrt_planner.encounter.colregs import Encounter, assess
+from garrt_planner.encounter.colregs import GIVE_WAY, ColregsParameters, Encounter
 from garrt_planner.encounter.kinematics import OwnShip, Vessel
 from garrt_planner.encounter.target_domain import DOMAIN_LENGTH_FACTOR, DOMAIN_WIDTH_FACTOR
-from garrt_planner.planning.scenario import Scenario, build_problem, load_area, load_chart
+from garrt_planner.planning.scenario import GeoVessel, Scenario, load_area, load_chart
 from garrt_planner.search.motion_validator import default_cross_track_allowance
 
 TIME_STEP_S = 0.5  # own-ship position sampling for the target checks
@@ -68,17 +73,61 @@ class TrackCheck:
     max_deviation_m: float = math.nan  # of the simulated track from the planned one
 
 
+def _bearing_from_bow(observer: Vessel, other: Vessel) -> float:
+    """Angle [rad, -pi..pi] from the observer's heading to its line of sight to `other`, clockwise
+    (starboard) positive: from the cross and dot products of the heading and the sight line."""
+    heading_e, heading_n = math.sin(observer.course), math.cos(observer.course)
+    sight_e, sight_n = other.east - observer.east, other.north - observer.north
+    return math.atan2(heading_n * sight_e - heading_e * sight_n, heading_e * sight_e + heading_n * sight_n)
+
+
+def _closest_approach(own: Vessel, target: Vessel) -> tuple[float, float, float]:
+    """(distance at, time to the closest point of approach, range rate now) on constant velocities."""
+    de, dn = target.east - own.east, target.north - own.north
+    ve = target.speed * math.sin(target.course) - own.speed * math.sin(own.course)
+    vn = target.speed * math.cos(target.course) - own.speed * math.cos(own.course)
+    speed_sq, closing = ve * ve + vn * vn, de * ve + dn * vn
+    t = -closing / speed_sq if speed_sq > 1e-12 else 0.0
+    return math.hypot(de + t * ve, dn + t * vn), t, closing / max(math.hypot(de, dn), 1e-9)
+
+
+def encounter_by_the_rules(own: Vessel, target: Vessel, rules: ColregsParameters) -> Encounter:
+    """The own ship's obligation towards one target; NONE without risk of collision.
+
+    Risk: the closest approach within `tcpa_max_s` (ahead in time) and `dcpa_max_m`. Rule 13 first,
+    seen from both ships: the one coming up (range closing) from more than `overtaking_sector_deg`
+    off the other's bow overtakes (the own ship on the limit assumes it does, 13(c)). Rule 14: the
+    target within `head_on_bearing_deg` of the bow on a course within `reciprocal_tolerance_deg` of
+    reciprocal. Rule 15: a crossing; give way to a target on the starboard side.
+    """
+    dcpa, tcpa, range_rate = _closest_approach(own, target)
+    if not (0.0 <= tcpa <= rules.tcpa_max_s and dcpa <= rules.dcpa_max_m):
+        return Encounter.NONE
+    sector = math.radians(rules.overtaking_sector_deg)
+    target_seen, own_seen = _bearing_from_bow(own, target), _bearing_from_bow(target, own)
+    if range_rate < 0.0 and abs(own_seen) >= sector:
+        return Encounter.OVERTAKING
+    if range_rate < 0.0 and abs(target_seen) > sector:
+        return Encounter.OVERTAKEN
+    off_reciprocal = abs(math.remainder(target.course - own.course - math.pi, 2.0 * math.pi))
+    if abs(target_seen) <= math.radians(rules.head_on_bearing_deg) and off_reciprocal <= math.radians(
+        rules.reciprocal_tolerance_deg
+    ):
+        return Encounter.HEAD_ON
+    return Encounter.CROSSING_GIVE_WAY if target_seen >= 0.0 else Encounter.CROSSING_STAND_ON
+
+
 def _in_target_frame(
     positions: np.ndarray, times: np.ndarray, target: Vessel
 ) -> tuple[np.ndarray, np.ndarray]:
-    """(ahead, starboard) of each own-ship position (east, north) relative to the target at that time."""
+    """(ahead, starboard) of each own-ship position relative to the target at that time."""
     sin_c, cos_c = math.sin(target.course), math.cos(target.course)
     de = positions[:, 0] - (target.east + target.speed * sin_c * times)
     dn = positions[:, 1] - (target.north + target.speed * cos_c * times)
     return de * sin_c + dn * cos_c, de * cos_c - dn * sin_c
 
 
-def _side_crossings(crossing: np.ndarray, other: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def _side_crossings(crossing: np.ndarray, other: np.ndarray) -> np.ndarray:
     """The other coordinate, interpolated, wherever the crossing coordinate changes sign."""
     c0, c1 = crossing[:-1], crossing[1:]
     change = np.flatnonzero(np.sign(c0) * np.sign(c1) <= 0.0)
@@ -87,35 +136,62 @@ def _side_crossings(crossing: np.ndarray, other: np.ndarray) -> tuple[np.ndarray
     return other[change] + s * (other[change + 1] - other[change]), change
 
 
-def check_targets(
-    positions: np.ndarray, times: np.ndarray, targets: list[Vessel], encounters: list[Encounter]
-) -> list[Violation]:
-    """Comfort zones and passing sides along own-ship positions (east, north) at their times."""
+def check_domains(positions: np.ndarray, times: np.ndarray, targets: list[Vessel]) -> list[Violation]:
+    """The own ship at (east, north) positions at their times never strictly inside a target's ellipse."""
     out = []
-    for target, encounter in zip(targets, encounters, strict=True):
+    for target in targets:
         ahead, starboard = _in_target_frame(positions, times, target)
         a, b = 0.5 * DOMAIN_LENGTH_FACTOR * target.length, 0.5 * DOMAIN_WIDTH_FACTOR * target.length
         inside = np.flatnonzero((ahead / a) ** 2 + (starboard / b) ** 2 < 1.0 - 1e-9)
         if len(inside):
+            k = inside[0]
             out.append(
                 Violation(
-                    "domain",
-                    f"inside the comfort zone of target {target.mmsi} at t = {times[inside[0]]:.1f} s",
+                    "domain", f"inside the comfort zone of target {target.mmsi} at t = {times[k]:.1f} s"
                 )
             )
+    return out
+
+
+def check_sides(
+    positions: np.ndarray,
+    times: np.ndarray,
+    targets: list[Vessel],
+    encounters: list[Encounter],
+    rules: ColregsParameters,
+) -> list[Violation]:
+    """The passing sides of the give-way targets wherever the sampled own ship crosses their axes."""
+    out = []
+    for target, encounter in zip(targets, encounters, strict=True):
+        ahead, starboard = _in_target_frame(positions, times, target)
         if encounter == Encounter.HEAD_ON:  # abeam of the target: it must be on its port side
             value, where = _side_crossings(ahead, starboard)
+            bad = np.flatnonzero(value >= 0.0)
             rule = "head-on: passes the target on its starboard side (must be port to port)"
-        elif encounter == Encounter.CROSSING_GIVE_WAY:  # crossing its track: must be astern
+        elif encounter == Encounter.CROSSING_GIVE_WAY:  # across its track: not close ahead of it
             value, where = _side_crossings(starboard, ahead)
-            rule = "crossing give-way: crosses ahead of the target (must pass astern)"
+            bad = np.flatnonzero((value >= 0.0) & (value <= rules.crossing_ahead_limit_m))
+            rule = (f"crossing give-way: crosses less than {rules.crossing_ahead_limit_m:.0f} m ahead of the "
+                    "target (must pass astern or farther ahead)")  # fmt: skip
         else:
             continue
-        bad = np.flatnonzero(value >= 0.0)
         if len(bad):
+            k = where[bad[0]]
+            out.append(Violation("colregs", f"target {target.mmsi} {rule} at t = {times[k]:.1f} s"))
+    return out
+
+
+def check_status(status: str, targets: list[Vessel], encounters: list[Encounter]) -> list[Violation]:
+    """NO_RISK needs no target at risk; STAND_ON needs every target at risk to keep out of the own ship's way."""
+    out = []
+    for target, encounter in zip(targets, encounters, strict=True):
+        if status == "NO_RISK" and encounter != Encounter.NONE:
             out.append(
-                Violation("colregs", f"target {target.mmsi} {rule} at t = {times[where[bad[0]]]:.1f} s")
+                Violation("colregs", f"status NO_RISK but target {target.mmsi} is at risk ({encounter.name})")
             )
+        if status == "STAND_ON" and encounter in GIVE_WAY:
+            out.append(Violation("colregs", f"status STAND_ON but the own ship must give way to target "
+                                            f"{target.mmsi} ({encounter.name})"))  # fmt: skip
     return out
 
 
@@ -173,8 +249,12 @@ def verify_waypoints(
     water: BaseGeometry,
     targets: list[Vessel],
     status: str = "SUCCESS",
+    rules: ColregsParameters | None = None,
 ) -> TrackCheck:
-    """Every violation of (k, 3) waypoints [north, east, acceptance radius] sailed by the own ship from t = 0."""
+    """Every violation of (k, 3) waypoints [north, east, acceptance radius] sailed by the own ship from t = 0.
+
+    `rules`: the COLREGs sectors and thresholds the plan was made with (default: the defaults)."""
+    rules = rules or ColregsParameters()
     waypoints = np.asarray(waypoints, float)
     start_gap = float(np.hypot(waypoints[0, 1] - own.east, waypoints[0, 0] - own.north))
     goal_gap = float(np.hypot(waypoints[-1, 1] - goal[0], waypoints[-1, 0] - goal[1]))
@@ -187,12 +267,13 @@ def verify_waypoints(
     north_east, along = sample_track(waypoint_track(waypoints), TRACK_SPACING_M)
     track = north_east[:, ::-1]
     check = check_water(track, water, 0.5 * own.beam)
+    encounters = [encounter_by_the_rules(own, target, rules) for target in targets]
+    out += check_status(status, targets, encounters)
     if status != "STAND_ON":  # a stand-on vessel keeps course and speed: the others keep clear
         times = along / own.speed
         step = max(1, int(TIME_STEP_S * own.speed / TRACK_SPACING_M))
-        out += check_targets(
-            track[::step], times[::step], targets, [a.encounter for a in assess(own, targets)]
-        )
+        out += check_domains(track[::step], times[::step], targets)
+        out += check_sides(track[::step], times[::step], targets, encounters, rules)
     check.violations = out + check.violations
     return check
 
@@ -264,16 +345,30 @@ def verify_plan(
     waypoints = _plan_waypoints(plan, area.frame)
     if isinstance(waypoints, list):
         return TrackCheck(waypoints)
-    problem = build_problem(scenario, area)
-    radius = plan.get("turning_radius_m", problem.own_ship.turning_radius)
+    own, targets, goal = scenario_in_frame(scenario, area.frame)
+    radius = plan.get("turning_radius_m", own.turning_radius)
     if not isinstance(radius, int | float) or not math.isfinite(radius):
         return TrackCheck([Violation("plan", f"turning_radius_m must be a number, got {radius!r}")])
-    check = verify_waypoints(waypoints, float(radius), problem.own_ship, problem.goal, area.geometry,
-                             problem.targets, status)  # fmt: skip
-    check.min_depth_under_keel_m = depth_under_keel(waypoints, chart, area.frame, problem.own_ship.draught)
+    check = verify_waypoints(waypoints, float(radius), own, goal, area.geometry, targets, status)
+    check.min_depth_under_keel_m = depth_under_keel(waypoints, chart, area.frame, own.draught)
     if simulate:
-        allowance = plan.get("lateral_margin_m", math.nan) - 0.5 * problem.own_ship.beam
+        allowance = plan.get("lateral_margin_m", math.nan) - 0.5 * own.beam
         if not math.isfinite(allowance):
-            allowance = default_cross_track_allowance(problem.own_ship)
-        check.simulated = check_simulated(waypoints, problem.own_ship, area.geometry, allowance)
+            allowance = default_cross_track_allowance(own)
+        check.simulated = check_simulated(waypoints, own, area.geometry, allowance)
     return check
+
+
+def scenario_in_frame(
+    scenario: Scenario, frame: LocalFrame
+) -> tuple[OwnShip, list[Vessel], tuple[float, float]]:
+    """The scenario's own ship, targets and goal from its lat/lon, degrees and knots, in the chart's frame."""
+
+    def placed(v: GeoVessel) -> tuple[float, float, float, float, float]:
+        east, north = frame.to_local(v.lon, v.lat)
+        return float(east), float(north), math.radians(v.course_deg), v.speed_kn * KNOT_M_S, v.length_m
+
+    o = scenario.own_ship
+    own = OwnShip(*placed(o), 0, o.draught_m, o.turning_radius_m, o.beam_m, o.yaw_time_constant_s)
+    goal_east, goal_north = frame.to_local(scenario.goal[1], scenario.goal[0])
+    return own, [Vessel(*placed(t), t.mmsi) for t in scenario.targets], (float(goal_east), float(goal_north))
