@@ -148,6 +148,20 @@ def test_the_order_the_cells_are_given_in_does_not_matter(cell, harbour, portfol
     assert shapely.symmetric_difference(first.geometry, second.geometry).area < 1e-6
 
 
+@pytest.mark.parametrize("band, best", [(5, "US5SAME"), (3, "US4MD81M")])
+def test_at_one_scale_the_higher_usage_band_governs(cell, harbour, tmp_path, band, best):
+    """The harbour chart at the approach cell's scale (1:80,000): its usage band (DSID_INTU) decides."""
+    _, harbour_layers, _, _ = harbour
+    path = write_cell(tmp_path / "same.gpkg", harbour_layers, dsid("US5SAME.000", 80_000, band))
+    chart = read_charts([cell, path])
+    assert chart.cells[0].name == best
+    better, worse = chart.cells
+    if worse.name == "US5SAME":  # wholly inside the approach cell, which ranks higher: not used
+        assert any("US5SAME: its whole coverage lies in better cells: not used" in w for w in chart.warnings)
+    else:
+        assert worse.governed.area == pytest.approx(worse.coverage.area - better.coverage.area, rel=1e-9)
+
+
 def _halves(layers, tmp_path, gap_deg=0.0):
     """The cell cut along a line into a west and an east cell (the east one shifted by gap_deg)."""
     a, b = np.array([-76.70, 38.30]), np.array([-76.10, 39.10])

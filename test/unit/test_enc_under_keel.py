@@ -97,12 +97,15 @@ def test_squat_and_water_level_decide_which_depths_are_navigable(tmp_path):
 ZONES = [1, 2, 3, 4, 5, 6, None, "none"]  # CATZOC A1, A2, B, C, D, U; a zone without CATZOC; no zone
 # draught 8.5 + clearance 0.5 = 9.0 m; + a + b * d of each zone, worked out by hand:
 #   d = 9.7: A1 9.0 + 0.5 + 0.097 = 9.597 (ok); A2, B 9.0 + 1.0 + 0.194 = 10.194 (not)
-#   d = 10.3: A2, B 10.206 (ok); C 9.0 + 2.0 + 0.515 = 11.515 (not)
+#   d = 10.2: A2, B 10.204 (not: the 2 % of the depth decides); d = 10.3: A2, B 10.206 (ok)
+#   d = 10.3: C 9.0 + 2.0 + 0.515 = 11.515 (not); d = 11.5: C 11.575 (not: the 5 % decides)
 #   d = 11.6: C 11.58 (ok); D, U and unknown quality: excluded by default
 HAND = {  # depth -> navigable per zone column (A1, A2, B, C, D, U, CATZOC null, no zone)
     9.1: [False, False, False, False, False, False, False, False],
     9.7: [True, False, False, False, False, False, False, False],
+    10.2: [True, False, False, False, False, False, False, False],
     10.3: [True, True, True, False, False, False, False, False],
+    11.5: [True, True, True, False, False, False, False, False],
     11.6: [True, True, True, True, False, False, False, False],
 }
 WRECK_M = 9.8  # A1: 9.0 + 0.5 + 0.098 = 9.598 (safe); B: 9.0 + 1.0 + 0.196 = 10.196 (dangerous)

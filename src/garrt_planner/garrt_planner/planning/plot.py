@@ -61,9 +61,10 @@ def plot_plan(
     band = LEGEND_ROW_IN * rows + 0.2
     height = float(np.clip(width * (y1 - y0) / (x1 - x0), 0.25 * width, 1.4 * width)) + band
     fig, ax = plt.subplots(figsize=(width, height), layout="constrained")
-    depth = problem.area.draught_m + problem.area.clearance_m
-    ax.add_patch(PathPatch(polygon_path(problem.area.geometry), facecolor=WATER_COLOUR, edgecolor="#2171b5",
-                           lw=0.5, label=f"navigable, depth >= {depth:g} m"))  # fmt: skip
+    area = problem.area  # its under-keel terms, or the plain depth rule of an area made without them
+    rule = area.under_keel or f"depth >= {area.draught_m + area.clearance_m:g} m"
+    ax.add_patch(PathPatch(polygon_path(area.geometry), facecolor=WATER_COLOUR, edgecolor="#2171b5",
+                           lw=0.5, label=f"navigable, {rule}"))  # fmt: skip
     density = problem.density
     if density is not None and hasattr(density, "values_at"):
         east, north = np.meshgrid(np.linspace(x0, x1, 300), np.linspace(y0, y1, 300))
