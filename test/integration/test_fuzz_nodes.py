@@ -252,11 +252,13 @@ def test_density_node_survives_request_fuzzing(launch, probe, tmp_path):
     def ask(draught):
         reply = probe.call(GetDensityGrid, "get_density_grid", GetDensityGrid.Request(min_draught=draught))
         counts["requests"] += 1
-        fits = math.isfinite(draught) and draught >= 5.0
+        # the one class (vessels >= 5 m) serves every draught; above 5 m it stands in and says so
+        fits = math.isfinite(draught) and draught >= 0.0
         assert reply.success == fits, (draught, reply.message)
         assert reply.message
         if fits:
             assert reply.grid.min_draught == 5.0 and reply.grid.rows == 30 and reply.grid.cols == 40
+            assert reply.message.startswith("no density grid") == (draught > 5.0), reply.message
 
     ask()
     assert density.alive, density.output()

@@ -3,6 +3,8 @@ state holds on the graph, and a bad parameter failing configure with its reason.
 
 from __future__ import annotations
 
+import os
+import signal
 import time
 
 import pytest
@@ -46,7 +48,11 @@ def graph(probe) -> dict[str, int]:
 
 
 def wait_for_graph(probe, expected: dict[str, int]) -> None:
-    probe.spin_until(lambda: graph(probe) == expected, 15.0, f"the graph to show {expected}")
+    """Up to 30 s: a node of an earlier test that was killed stays on the graph until its lease ends."""
+    try:
+        probe.spin_until(lambda: graph(probe) == expected, 30.0, f"the graph to show {expected}")
+    except TimeoutError as timeout:
+        raise AssertionError(f"{timeout}; it shows {graph(probe)}") from None
 
 
 # What each state holds: publishers from configure to cleanup, the rest only while active.
@@ -137,3 +143,14 @@ def test_a_start_up_value_of_the_wrong_type_or_range_ends_the_process_with_the_r
     assert planner.process.wait(timeout=30) == 2
     output = planner.output()
     assert "error: " in output and name in output, output
+
+
+def test_stop_signals_in_quick_succession_still_end_the_process_cleanly(launch, probe):
+    """launch sends SIGINT, then SIGTERM after its deadline; a signal that lands in the clean-up must
+    not kill the process by that signal."""
+    planner = launch("garrt_planner", "planner_node", activate=False)
+    wait_for_lifecycle_services(probe)
+    for sig in (signal.SIGINT, signal.SIGINT, signal.SIGTERM):
+        os.killpg(planner.process.pid, sig)
+        time.sleep(0.05)
+    assert planner.process.wait(timeout=30) == 0, planner.output()

@@ -250,5 +250,12 @@ def test_the_stop_hook_ends_the_search_and_changes_nothing_while_it_says_go_on()
     watched = plan(job.problem, job.params, stop=lambda iterations, best: asked.append(best) or False)
     assert np.array_equal(plain.points, watched.points) and plain.cost == watched.cost
     assert len(asked) == plain.iterations == 500
+    # the progress reported is the whole track's, the reaction straight included: even unshortened,
+    # the plan handed out is never costlier than the last best cost reported
+    asked.clear()
+    unshortened = dataclasses.replace(job.params, shortcut=False)
+    whole = plan(job.problem, unshortened, stop=lambda iterations, best: asked.append(best) or False)
+    reported = [c for c in asked if math.isfinite(c)]
+    assert reported and whole.cost <= reported[-1] + 1e-6
     stopped = plan(job.problem, job.params, stop=lambda iterations, best: iterations >= 120)
     assert stopped.iterations == 120

@@ -12,7 +12,6 @@ on the next discovery.
 from __future__ import annotations
 
 import importlib
-import signal
 import sys
 import time
 from collections.abc import Sequence
@@ -27,6 +26,7 @@ from rclpy.signals import SignalHandlerOptions
 from rosbags.interfaces import Qos, QosDurability, QosHistory, QosLiveliness, QosReliability, QosTime
 
 from garrt_ais_sim.bag_io import BagWriter
+from garrt_enc.ros_runtime import ignore_stop_signals, raise_on_stop_signals, restore_signal_handlers
 
 # Deeper than rmw's default of 10 so that bursts are not dropped while the bag is written.
 RECORD_QUEUE_DEPTH = 100
@@ -159,26 +159,22 @@ class BagRecorder:
         self._subscriptions.clear()
 
 
-def _raise_interrupt(signum, frame) -> None:
-    raise KeyboardInterrupt
-
-
 def record(
     topics: Sequence[str], out: str | Path, duration_s: float | None = None, storage: str = "mcap"
 ) -> dict:
     """Record topics into a new bag until duration_s has passed or SIGINT/SIGTERM; returns a summary.
 
-    Signal handling follows what proved clean on these rclpy wheels: rclpy handles SIGINT only, a
-    Python SIGTERM handler raises KeyboardInterrupt, and the loop spins with a short timeout.
+    Signals are handled as in garrt_enc.ros_runtime: both raise KeyboardInterrupt in the main thread,
+    the loop spins with a short timeout, and the clean-up that closes the bag cannot be interrupted.
     """
     if duration_s is not None and not duration_s > 0.0:
         raise ValueError(f"duration must be positive, got {duration_s}")
     writer = BagWriter(out, storage)  # fails before ROS starts if the bag exists
-    previous_sigterm = signal.signal(signal.SIGTERM, _raise_interrupt)
+    previous_handlers = raise_on_stop_signals()
     node = recorder = None
     started = time.monotonic()
     try:
-        rclpy.init(signal_handler_options=SignalHandlerOptions.SIGINT)
+        rclpy.init(signal_handler_options=SignalHandlerOptions.NO)
         node = rclpy.create_node("garrt_bag_recorder")
         recorder = BagRecorder(node, writer, topics)
         next_discovery = started
@@ -188,16 +184,17 @@ def record(
                     print(f"recording {topic}", file=sys.stderr)
                 next_discovery = time.monotonic() + DISCOVERY_PERIOD_S
             rclpy.spin_once(node, timeout_sec=SPIN_TIMEOUT_S)
-    except (KeyboardInterrupt, ExternalShutdownException):  # SIGTERM, SIGINT: rclpy shut down
+    except (KeyboardInterrupt, ExternalShutdownException):  # SIGINT, SIGTERM
         pass
     finally:
+        ignore_stop_signals()
         if recorder is not None:
             recorder.close()
         writer.close()
         if node is not None:
             node.destroy_node()
         rclpy.try_shutdown()
-        signal.signal(signal.SIGTERM, previous_sigterm)
+        restore_signal_handlers(previous_handlers)
     return {
         "bag": str(out),
         "duration_s": round(time.monotonic() - started, 3),

@@ -186,7 +186,8 @@ def plan(
     """Plan an evasive path (or say why there is none); planning_time_s is the wall time of it all.
 
     `sampler`: the search's uniform sampler of the water (default: `params.sampler` of the area).
-    `stop(iterations, best cost)` is asked during the search, where its deadline is: True ends it."""
+    `stop(iterations, best cost)` is asked during the search, where its deadline is, with the cost of the
+    whole track found so far (the reaction straight included): True ends it."""
     start = time.perf_counter()
     budget = params.search.time_budget_s
     # Set-up and search end before the last SHORTENING_SHARE of the budget, shortening at the budget:
@@ -313,7 +314,7 @@ def _plan(
         return result
     search_sampler = InformedSampler(sampler or SAMPLERS[params.sampler](problem.area), problem.area)
     search = RRTStar(validator, objective, search_sampler, problem.goal, params.search, _root(reaction))
-    search = search.run(search_deadline, stop)
+    search = search.run(search_deadline, _whole_track_stop(stop, path_cost(reaction, validator, objective)))
     result.search, result.iterations = search, search.iterations
     result.first_solution_s, result.trace = search.first_solution_s, search.trace
     if search.path is None:
@@ -335,6 +336,12 @@ def _plan(
         else f"{why}: planned route of {track}"
     )
     return result
+
+
+def _whole_track_stop(stop: Callable[[int, float], bool] | None,
+                      reaction_cost: float) -> Callable[[int, float], bool] | None:  # fmt: skip
+    """`stop` asked with the best cost of the whole track (the tree's starts after the reaction straight)."""
+    return None if stop is None else (lambda iterations, best: stop(iterations, best + reaction_cost))
 
 
 def _shortened(path: TreePath, reaction: Curves, validator: MotionValidator, objective: Objective,
