@@ -15,6 +15,7 @@
   <exec_depend>visualization_msgs</exec_depend>
   <exec_depend>garrt_msgs</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
+  <exec_depend>python3-scipy</exec_depend>
   <exec_depend>python3-shapely</exec_depend>
   <exec_depend>python3-pyproj</exec_depend>
   <exec_depend>python3-matplotlib</exec_depend>

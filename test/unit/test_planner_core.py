@@ -52,7 +52,9 @@ def test_same_seed_and_iteration_cap_give_the_same_plan(area):
     a, b = plan(prob, params(iterations=1500, seed=7)), plan(prob, params(iterations=1500, seed=7))
     c = plan(prob, params(iterations=1500, seed=8))
     assert np.array_equal(a.tree_path, b.tree_path) and a.cost == b.cost and a.iterations == b.iterations
-    assert not np.array_equal(a.tree_path, c.tree_path)
+    assert np.array_equal(a.search.tree_positions, b.search.tree_positions)
+    # another seed samples another tree (its path may still be the guide's)
+    assert not np.array_equal(a.search.tree_positions, c.search.tree_positions)
 
 
 def test_density_pulls_the_path_into_the_lane():

@@ -12,13 +12,18 @@ import shapely
 from shapely.geometry.base import BaseGeometry
 
 from garrt_enc.local_frame import LocalFrame
+from garrt_enc.navigation_mesh import NavigationMesh
 from garrt_enc.sampling import RejectionSampler, TriangulationSampler
+from garrt_enc.simplification import simplify_inside
 from garrt_enc.triangulation import triangulate
 
 # The own ship's draught every node of the suite assumes until told (enc_map_node, planner_node,
 # own_ship_node): nodes started with their defaults agree on it.
 DEFAULT_DRAUGHT_M = 9.5
 DEFAULT_CLEARANCE_M = 0.5  # under-keel clearance of enc_map_node and the scenario files
+# The navigation mesh meshes the eroded water simplified inside itself by this much: the erosion's
+# round corners have many vertices, and the mesh's triangles then stay inside the eroded water.
+MESH_SIMPLIFY_M = 5.0
 
 
 @dataclass
@@ -33,6 +38,9 @@ class NavigableArea:
     clearance_m: float = 0.0
     source: str = ""
     _eroded: dict[float, BaseGeometry] = field(default_factory=dict, init=False, repr=False, compare=False)
+    _meshes: dict[tuple[float, float], NavigationMesh] = field(
+        default_factory=dict, init=False, repr=False, compare=False
+    )
 
     @classmethod
     def from_geometry(
@@ -74,6 +82,15 @@ class NavigableArea:
             shapely.prepare(eroded)
             self._eroded[distance_m] = eroded
         return self._eroded[distance_m]
+
+    def navigation_mesh(self, distance_m: float, max_edge_m: float) -> NavigationMesh:
+        """The navigation mesh of the water at least `distance_m` from unsafe water (made once per
+        distance and edge length): every point of its triangles lies in `eroded(distance_m)`."""
+        key = (distance_m, max_edge_m)
+        if key not in self._meshes:
+            water = simplify_inside(self.eroded(distance_m), MESH_SIMPLIFY_M)
+            self._meshes[key] = NavigationMesh.of(water, max_edge_m)
+        return self._meshes[key]
 
     def connected(self, a: tuple[float, float], b: tuple[float, float]) -> bool:
         """Whether points a and b (east, north) lie in one connected part of the navigable water:

@@ -32,7 +32,7 @@ class Sampler(Protocol):
         ...
 
 
-def _alias_table(weights: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def alias_table(weights: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Walker/Vose alias table for drawing index i with probability weights[i] / sum."""
     n = len(weights)
     scaled = weights * (n / weights.sum())
@@ -66,7 +66,7 @@ class TriangulationSampler:
         a, b, c = (vertices[triangles[:, k]] for k in range(3))
         # rows: A_east, A_north, (B-A)_east, (B-A)_north, (C-B)_east, (C-B)_north
         self._table = np.ascontiguousarray(np.hstack([a, b - a, c - b]).T)
-        self._prob, self._alias = _alias_table(areas)
+        self._prob, self._alias = alias_table(areas)
 
     @property
     def seconds_per_sample(self) -> float:

@@ -21,14 +21,23 @@ def _ring_segments(coords: np.ndarray, offset: int) -> tuple[np.ndarray, np.ndar
     return ring, np.column_stack([idx, np.roll(idx, -1)])
 
 
-def triangulate(geometry: BaseGeometry) -> tuple[np.ndarray, np.ndarray]:
+def triangulate(
+    geometry: BaseGeometry, min_angle_deg: float | None = None, max_area_m2: float | None = None
+) -> tuple[np.ndarray, np.ndarray]:
     """Triangles covering exactly `geometry`: (vertices (N, 2) [east, north], triangles (M, 3)).
 
     Each hole is marked with `point_on_surface()`, never its centroid: a C-shaped shoal's centroid
-    lies outside it, and `triangle` would then eat the water around it. No points are added
-    (flag 'p'; 'Q' keeps `triangle` quiet), so the triangle edges lie on the polygon boundary.
+    lies outside it, and `triangle` would then eat the water around it. Without refinement no points
+    are added (flag 'p'; 'Q' keeps `triangle` quiet), so the triangle edges lie on the polygon
+    boundary; with `min_angle_deg` or `max_area_m2` (flags 'q', 'a') `triangle` adds points inside and
+    on the boundary until every triangle has angles of at least that and at most that area.
     Repeated coordinates (a hole touching the shell at a point) are merged before triangulating.
     """
+    switches = "pQ"
+    if min_angle_deg is not None:
+        switches += f"q{min_angle_deg:g}"
+    if max_area_m2 is not None:
+        switches += f"a{max_area_m2:.6f}"
     all_vertices, all_triangles, offset = [], [], 0
     for polygon in polygons_of(geometry):
         vertices, segments, holes = [], [], []
@@ -46,7 +55,7 @@ def triangulate(geometry: BaseGeometry) -> tuple[np.ndarray, np.ndarray]:
         data = {"vertices": unique, "segments": np.unique(np.sort(edges, axis=1), axis=0)}
         if holes:
             data["holes"] = np.vstack(holes)
-        result = triangle.triangulate(data, "pQ")
+        result = triangle.triangulate(data, switches)
         if "triangles" not in result:
             continue
         all_vertices.append(result["vertices"])

@@ -32,10 +32,12 @@ from garrt_planner.encounter.kinematics import OwnShip, Vessel
 from garrt_planner.encounter.target_domain import points_in_domains
 from garrt_planner.planning.track import fillet_track
 from garrt_planner.planning.waypoints import Waypoint, make_waypoints
+from garrt_planner.search.cache import IdentityCache
+from garrt_planner.search.guide import MESH_EDGE_M, guide, shortest_guide
 from garrt_planner.search.motion_validator import MotionValidator
 from garrt_planner.search.objective import DensityField, Objective, grounding_aware_objective
 from garrt_planner.search.rrt_star import Root, RRTStar, SearchParameters, SearchResult, TreePath
-from garrt_planner.search.samplers import InformedSampler
+from garrt_planner.search.samplers import DensitySampler, InformedSampler
 from garrt_planner.search.shortcut import path_cost, shorten
 from garrt_planner.search.steering import Curves, turn_then_straight
 
@@ -71,6 +73,8 @@ class PlannerParameters:
     colregs: ColregsParameters = ColregsParameters()
     sampler: str = "triangulation"  # a key of SAMPLERS
     shortcut: bool = True  # line-of-sight shortening of the tree path
+    guide: bool = True  # sail the navigation mesh's guide paths into the tree before sampling
+    density_share: float = 0.5  # of the samples drawn in proportion to F (with a density term), in [0, 1]
     domain_margin_m: float = DEFAULT_DOMAIN_MARGIN_M
     # how far the track controller may stray from the planned track, kept clear besides half the beam;
     # None: from the own ship's speed, yaw time constant and turning radius (motion_validator.py)
@@ -79,6 +83,8 @@ class PlannerParameters:
     def __post_init__(self) -> None:
         if self.sampler not in SAMPLERS:
             raise ValueError(f"unknown sampler {self.sampler!r}, expected one of {sorted(SAMPLERS)}")
+        if not 0.0 <= self.density_share <= 1.0:
+            raise ValueError(f"density_share must be in [0, 1], got {self.density_share}")
         for name in ("domain_margin_m", "cross_track_allowance_m"):
             value = getattr(self, name)
             if value is not None and not (math.isfinite(value) and value >= 0.0):
@@ -184,7 +190,7 @@ def plan(
     # Set-up and search end before the last SHORTENING_SHARE of the budget, shortening at the budget:
     # only the final checks run past it.
     deadlines = (start + budget * (1.0 - SHORTENING_SHARE), start + budget) if budget else (None, None)
-    result = _plan(problem, params, sampler, *deadlines)
+    result = _plan(problem, params, sampler, start, *deadlines)
     if not result.density_used and result.status != Status.INVALID_INPUT:
         reason = "no density" if problem.density is None else "w1 = 0"
         result.message += f" ({reason}: w1 has no effect, cost = w2 * length)"
@@ -250,10 +256,40 @@ def _validator(problem: PlanningProblem, params: PlannerParameters, assessments:
     return (plain if within_margin else margined), inside
 
 
+def _guides(problem: PlanningProblem, validator: MotionValidator, objective: Objective, root: Root) -> list:
+    """Makers of the search's guide paths from the root to the goal, tried in turn: the cheapest path
+    under the objective, then (if the ship could not sail that one) the shortest."""
+    mesh = problem.area.navigation_mesh(validator.water_margin_m, MESH_EDGE_M)
+    ends = (root.position, np.asarray(problem.goal, float), objective)
+    makers = [lambda: _points(guide(mesh, *ends))]
+    if objective.uses_density:
+        makers.append(lambda: _points(shortest_guide(mesh, *ends)))
+    return makers
+
+
+_DENSITY_SAMPLERS = IdentityCache()  # per density grid and water
+
+
+def _sampler(problem: PlanningProblem, params: PlannerParameters, validator: MotionValidator,
+             objective: Objective, uniform: Sampler | None) -> InformedSampler:  # fmt: skip
+    """The search's sampler: uniform over the water, mixed with density samples when F is in the cost."""
+    uniform = uniform or SAMPLERS[params.sampler](problem.area)
+    if not (objective.uses_density and params.density_share > 0.0):
+        return InformedSampler(uniform, problem.area)
+    dense = _DENSITY_SAMPLERS.get((problem.density, validator.water), None,
+                                  lambda: DensitySampler.over(problem.density, validator.water))  # fmt: skip
+    return InformedSampler(uniform, problem.area, dense, params.density_share)
+
+
+def _points(found) -> np.ndarray | None:
+    return None if found is None else found.points
+
+
 def _plan(
     problem: PlanningProblem,
     params: PlannerParameters,
     sampler: Sampler | None,
+    started_at: float,
     search_deadline: float | None,
     shortening_deadline: float | None,
 ) -> PlanResult:
@@ -298,9 +334,11 @@ def _plan(
         result.message = (f"a turn ordered now takes effect only {problem.own_ship.reaction_distance:.0f} m ahead: "
                           "too late to keep clear of the targets' comfort zones and passing sides")  # fmt: skip
         return result
-    search_sampler = InformedSampler(sampler or SAMPLERS[params.sampler](problem.area), problem.area)
-    search = RRTStar(validator, objective, search_sampler, problem.goal, params.search, _root(reaction))
-    search = search.run(search_deadline)
+    search_sampler = _sampler(problem, params, validator, objective, sampler)
+    root = _root(reaction)
+    search = RRTStar(validator, objective, search_sampler, problem.goal, params.search, root)
+    guides = _guides(problem, validator, objective, root) if params.guide else []
+    search = search.run(search_deadline, guides, started_at)
     result.search, result.iterations = search, search.iterations
     result.first_solution_s, result.trace = search.first_solution_s, search.trace
     if search.path is None:

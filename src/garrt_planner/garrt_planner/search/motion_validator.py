@@ -122,12 +122,18 @@ class MotionValidator:
         self.target_set = TargetSet(self.targets)
         self.semi_axes = semi_axes_of(self.target_set) + self.domain_margin_m
         self.time_dependent = bool(self.targets)
-        self.water = self.area.eroded(self.lateral_margin_m + self.motion.chord_error_m)
+        self.water = self.area.eroded(self.water_margin_m)
 
     @property
     def lateral_margin_m(self) -> float:
         """How far the track keeps from unsafe water: half the beam plus the cross-track allowance."""
         return 0.5 * self.own_ship.beam + self.cross_track_allowance_m
+
+    @property
+    def water_margin_m(self) -> float:
+        """How far the polylines of the motions keep from unsafe water: the lateral margin plus the
+        chord error (the arcs bow out that far beyond their polylines)."""
+        return self.lateral_margin_m + self.motion.chord_error_m
 
     @property
     def speed(self) -> float:

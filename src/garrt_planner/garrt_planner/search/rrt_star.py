@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import math
 import time
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -31,7 +32,7 @@ from garrt_planner.search.motion_validator import Motions, MotionValidator
 from garrt_planner.search.nearest import NodeGrid
 from garrt_planner.search.objective import Objective
 from garrt_planner.search.samplers import Ellipse, InformedSampler
-from garrt_planner.search.steering import Curves
+from garrt_planner.search.steering import Curves, bearing, straights
 
 BRUTE_FORCE_NODES = 256  # below this many nodes a numpy scan beats the grid's rings
 NEAREST_RINGS = 1  # grid rings searched before falling back to a full scan
@@ -39,6 +40,17 @@ NEAREST_RINGS = 1  # grid rings searched before falling back to a full scan
 # room that nodes within one step rarely have.
 GOAL_REACH_STEPS = 3.0
 COST_TOLERANCE = 1e-9
+INITIAL_CAPACITY = (
+    20000  # nodes the tree's arrays hold before they grow (a large cap is not allocated up front)
+)
+# Sailing a guide (adopt_guide): via points at most GUIDE_SPACING_STEPS steps apart along it, each
+# on the guide's course over GUIDE_COURSE_STEPS steps either side; one motion reaches at most
+# GUIDE_REACH_STEPS steps along the guide and may cost GUIDE_COST_SLACK more than the part it replaces.
+GUIDE_SPACING_STEPS = 1.0 / 3.0
+GUIDE_COURSE_STEPS = 0.5
+GUIDE_REACH_STEPS = 3.0
+GUIDE_COST_SLACK = 0.02
+GUIDE_BACKTRACKS = 20
 
 
 def rrt_star_gamma(area_m2: float) -> float:
@@ -118,7 +130,7 @@ class RRTStar:
         self.speed = own.speed
         self.gamma = params.gamma_m or rrt_star_gamma(validator.area.area_m2)
         self.rng = np.random.default_rng(params.seed)
-        capacity = (params.max_iterations or 20000) + 2
+        capacity = min(params.max_iterations or INITIAL_CAPACITY, INITIAL_CAPACITY) + 2  # grows as needed
         self.pos = np.zeros((capacity, 2))
         self.course = np.zeros(capacity)  # the course the ship holds at the node
         self.node_cost = np.zeros(capacity)
@@ -334,6 +346,90 @@ class RRTStar:
         self.node_cost[moved] += self.node_cost[new] + edge - self.node_cost[j]
         self.length[moved] += shift
 
+    # --- guides -------------------------------------------------------------------------------
+    def _via_points(self, guide: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """Points along a guide (its corners kept), their arc lengths, the guide's course at each and
+        the guide's cost from its start to each."""
+        spacing = GUIDE_SPACING_STEPS * self.params.step_m
+        legs = np.hypot(*np.diff(guide, axis=0).T)
+        parts = np.maximum(1, np.ceil(legs / spacing)).astype(int)
+        fractions = np.concatenate([np.arange(k) / k for k in parts])
+        leg = np.repeat(np.arange(len(legs)), parts)
+        via = np.vstack([guide[leg] + fractions[:, None] * (guide[leg + 1] - guide[leg]), guide[-1:]])
+        along = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(via, axis=0).T))])
+        window = GUIDE_COURSE_STEPS * self.params.step_m
+        behind = np.column_stack([np.interp(along - window, along, via[:, k]) for k in range(2)])
+        ahead = np.column_stack([np.interp(along + window, along, via[:, k]) for k in range(2)])
+        courses = bearing(ahead - behind)
+        costs = self.objective.motion_costs(self.motion.sampled(straights(via[:-1], via[1:])))
+        return via, along, courses, np.concatenate([[0.0], np.cumsum(costs)])
+
+    def _guide_options(self, node: int, at: int, via: np.ndarray, along: np.ndarray, courses: np.ndarray,
+                       cost_along: np.ndarray) -> list[tuple[int, Motions, int, float]]:  # fmt: skip
+        """The valid motions from a node at via point `at` to the via points within reach, best first:
+        those within the slack of the guide's cost, farthest first, then the others by their excess
+        over it; each as (via index, motions, the motion's index in them, its cost)."""
+        reach = int(np.searchsorted(along, along[at] + GUIDE_REACH_STEPS * self.params.step_m, side="right"))
+        ahead = np.arange(at + 1, min(max(reach, at + 2), len(via)))
+        k = len(ahead)
+        start, course = _rows(self.pos[node], k), np.full(k, self.course[node])
+        onto = self.motion.to_states(start, course, via[ahead], courses[ahead]).curves
+        free = self.motion.to_points(start, course, via[ahead]).curves  # arriving on any course
+        exists = np.flatnonzero(np.isfinite(np.concatenate([onto.length, free.length])))
+        if not len(exists):
+            return []
+        motions = self.motion.sampled(Curves.joined([onto, free]).select(exists))
+        target = np.concatenate([ahead, ahead])[exists]
+        cost = self.objective.motion_costs(motions)
+        ok = self.validator.valid(motions, np.full(len(exists), self.length[node] / self.speed))
+        excess = cost - (cost_along[target] - cost_along[at]) * (1.0 + GUIDE_COST_SLACK)
+        within = excess <= COST_TOLERANCE
+        # within the slack first, farthest first and then cheapest; the others by their excess
+        order = np.lexsort((np.where(within, cost, excess), np.where(within, -target, 0), ~within))
+        return [(int(target[i]), motions, int(i), float(cost[i])) for i in order if ok[i]]
+
+    def adopt_guide(self, guide: np.ndarray, deadline: float | None = None) -> int:
+        """Sail a guide polyline (from the root's position to the goal) as motions of the ship and add
+        them to the tree: from the root, each time the farthest via point that one valid motion
+        reaches (onto the guide's course there, or on any course) at no more than the guide's own
+        cost plus GUIDE_COST_SLACK. Where no motion is valid (a bend too tight to turn, a target in
+        the way) it backs up and tries the next-best motion of the node before, at most
+        GUIDE_BACKTRACKS times, keeping every node added. Returns the number of nodes added."""
+        via, along, courses, cost_along = self._via_points(np.asarray(guide, float))
+        last, added, backtracks = len(via) - 1, 0, 0
+        stack: list[tuple[int, int, list | None]] = [(0, 0, None)]  # (node, via index, options left)
+        while stack and (deadline is None or time.perf_counter() < deadline):
+            node, at, options = stack[-1]
+            if options is None:
+                options = self._guide_options(node, at, via, along, courses, cost_along)
+                stack[-1] = (node, at, options)
+            if not options:
+                stack.pop()
+                backtracks += 1
+                if backtracks > GUIDE_BACKTRACKS:
+                    break
+                continue
+            at, motions, k, cost = options.pop(0)
+            if at == last:
+                self._reach_goal(node, motions, k, cost)
+                added += 1
+                break
+            new = self._add(via[at], node, motions, k, cost)
+            self.grid.insert(new, via[at][0], via[at][1])
+            added += 1
+            stack.append((new, at, None))
+        return added
+
+    def _reach_goal(self, node: int, motions: Motions, k: int, cost: float) -> None:
+        """The goal reached from a node by motion k: a new goal node, or the goal moved onto it if cheaper."""
+        if self.goal_index < 0:
+            self.goal_index = self._add(self.goal, node, motions, k, cost)
+            return
+        goal = self.goal_index
+        if self.node_cost[node] + cost < self.node_cost[goal] - COST_TOLERANCE:
+            shift = self.length[node] + float(motions.length[k]) - self.length[goal]
+            self._reparent(goal, node, motions, k, cost, [], shift)
+
     # --- the loop -------------------------------------------------------------------------------
     def _toward(self, nearest: int, sample: np.ndarray) -> np.ndarray | None:
         """ExtendTowards: one step along the nearest node's own motion to the sample (a point it can
@@ -371,17 +467,38 @@ class RRTStar:
             self.goal_index = self._insert_best(self.goal, np.union1d(self._near(self.goal, step), [new]))
         return new
 
-    def run(self, deadline: float | None = None) -> SearchResult:
+    def _note_best(self, t_start: float, trace: list[tuple[float, float]]) -> None:
+        if self.goal_index >= 0 and self.node_cost[self.goal_index] < self.best_cost - COST_TOLERANCE:
+            self.best_cost = float(self.node_cost[self.goal_index])
+            trace.append((time.perf_counter() - t_start, self.best_cost))
+
+    def run(
+        self,
+        deadline: float | None = None,
+        guides: Sequence[Callable[[], np.ndarray | None]] = (),
+        started_at: float | None = None,
+    ) -> SearchResult:
         """Search until the iteration cap or the time budget; `deadline` (a time.perf_counter() value)
-        ends it earlier, so a caller can count its own set-up against the budget."""
+        ends it earlier, so a caller can count its own set-up against the budget. `guides`: makers of
+        guide polylines, sailed into the tree (adopt_guide) in turn until one reaches the goal, before
+        the first iteration.
+        `started_at` (a time.perf_counter() value, default now): when the budget and the trace start."""
         params = self.params
-        t_start = time.perf_counter()
+        t_start = time.perf_counter() if started_at is None else started_at
         deadline = min(
             deadline if deadline is not None else math.inf,
             t_start + params.time_budget_s if params.time_budget_s else math.inf,
         )
         max_iterations = params.max_iterations or math.inf
-        first_solution, trace, iterations = None, [], 0
+        trace: list[tuple[float, float]] = []
+        for make_guide in guides:
+            if self.goal_index >= 0 or time.perf_counter() >= deadline:
+                break
+            guide = make_guide()
+            if guide is not None:
+                self.adopt_guide(guide, deadline)
+                self._note_best(t_start, trace)
+        iterations = 0
         while iterations < max_iterations and time.perf_counter() < deadline:
             iterations += 1
             sample = self._next_sample()
@@ -390,18 +507,14 @@ class RRTStar:
             # greedy extension); every step is a regular RRT* insertion with BestParent and ReWire
             while sample is self.goal and new >= 0 and self.goal_index < 0 and time.perf_counter() < deadline:
                 new = self._extend(self.goal, new)
-            if self.goal_index >= 0 and self.node_cost[self.goal_index] < self.best_cost - COST_TOLERANCE:
-                self.best_cost = float(self.node_cost[self.goal_index])
-                elapsed = time.perf_counter() - t_start
-                first_solution = elapsed if first_solution is None else first_solution
-                trace.append((elapsed, self.best_cost))
+            self._note_best(t_start, trace)
         return SearchResult(
             path=self._path(),
             cost=self.best_cost,
             iterations=iterations,
             nodes=self.n,
             planning_time_s=time.perf_counter() - t_start,
-            first_solution_s=first_solution,
+            first_solution_s=trace[0][0] if trace else None,
             trace=trace,
             tree_positions=self.pos[: self.n].copy(),
             tree_parents=self.parent[: self.n].copy(),

@@ -139,3 +139,9 @@ def turn_straight_turn(
     _, target_course = _states(target, target_course, len(target))
     rows = kernels.turn_straight_turn(start, course, target, target_course, float(radius))
     return Curves(start, course, rows, float(radius))
+
+
+def straights(starts: np.ndarray, ends: np.ndarray) -> Curves:
+    """Straight segments from each start to each end, as curves without turns (radius 0)."""
+    starts, ends = np.asarray(starts, float).reshape(-1, 2), np.asarray(ends, float).reshape(-1, 2)
+    return turn_then_straight(starts, bearing(ends - starts), ends, 0.0)

@@ -1,0 +1,155 @@
+"""Guide paths and density samples: the search sails the navigation mesh's guide into the tree as
+motions the ship can sail, the cheapest guide follows a density lane at an independently integrated
+cost, the density sampler draws in proportion to F, and the planner keeps its caches per input."""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import numpy as np
+import pytest
+import shapely
+from planner_fixtures import FRAME, assert_verified, channel_area, lane_density, own_ship, params, problem
+from scipy.stats import chisquare
+
+from garrt_enc.navigable_area import NavigableArea
+from garrt_planner.density.grid import DensityGrid
+from garrt_planner.planning.planner import PlannerParameters, Status, plan
+from garrt_planner.search.cache import IdentityCache
+from garrt_planner.search.guide import MESH_EDGE_M, cheapest_guide
+from garrt_planner.search.motion_validator import MotionValidator
+from garrt_planner.search.objective import grounding_aware_objective
+from garrt_planner.search.samplers import DensitySampler, InformedSampler
+
+KNOT = 1852.0 / 3600.0
+
+
+def zigzag_area(width: float = 400.0, arm: float = 3000.0, bends: int = 4) -> NavigableArea:
+    """A channel `width` wide, north, then east or west in turn, `bends` times."""
+    legs, x = [shapely.box(0, 0, width, arm)], 0.0
+    for k in range(bends):
+        y = (k + 1) * (arm - width)
+        west = x - arm + width if k % 2 else x
+        legs.append(shapely.box(west, y, west + arm, y + width))
+        x = west + arm - width if k % 2 == 0 else west
+        legs.append(shapely.box(x, y, x + width, y + arm))
+    return NavigableArea.from_geometry(shapely.union_all(legs), FRAME, draught_m=9.0)
+
+
+def _ship(east, north, course_deg, radius=200.0, length=100.0):
+    return dataclasses.replace(own_ship(east, north, course_deg, 10.0, radius), length=length)
+
+
+def test_a_guide_sailed_into_the_tree_is_a_track_the_ship_can_sail_in_a_winding_channel():
+    """With the guide the first iteration already holds a path, and the independent verifier finds
+    its swept track in the water at the turning radius; sampling alone finds none in as many."""
+    area = zigzag_area()
+    prob = problem(area, _ship(200.0, 150.0, 0.0), (200.0, 4 * 2600.0 + 2800.0))
+    guided = plan(prob, params(iterations=1, w1=0.0))
+    assert guided.status == Status.NO_RISK and guided.first_solution_s is not None, guided.message
+    assert_verified(prob, guided)
+    unguided = plan(prob, dataclasses.replace(params(iterations=1, w1=0.0), guide=False))
+    assert unguided.status == Status.NO_PATH
+
+
+def test_every_motion_of_an_adopted_guide_is_valid_and_its_costs_are_the_objective_s():
+    from garrt_planner.search.rrt_star import RRTStar, SearchParameters
+
+    area = zigzag_area()
+    own = _ship(200.0, 150.0, 0.0)
+    validator = MotionValidator(area, own)
+    objective = grounding_aware_objective(1.0, 1.0, lane_density(area, 200.0, sigma=100.0))
+    mesh = area.navigation_mesh(validator.water_margin_m, MESH_EDGE_M)
+    goal = (200.0, 4 * 2600.0 + 2800.0)
+    guide = cheapest_guide(mesh, own.position, np.array(goal), objective)
+    search = RRTStar(validator, objective, InformedSampler(area.triangulation_sampler(), area), goal,
+                     SearchParameters(time_budget_s=None, max_iterations=1))  # fmt: skip
+    assert search.adopt_guide(guide.points) > 5 and search.goal_index > 0
+    nodes = np.arange(1, search.n)
+    motions = search.motion.sampled(search._curves_into(nodes))
+    assert validator.valid(motions, search.length[search.parent[nodes]] / validator.speed).all()
+    np.testing.assert_allclose(search.node_cost[nodes],
+                               search.node_cost[search.parent[nodes]] + objective.motion_costs(motions), rtol=1e-9)  # fmt: skip
+    # the first motion leaves the root on the root's course (no turn on the spot)
+    first = search._curves_into(np.array([nodes[search.parent[nodes] == 0][0]]))
+    assert first.course[0] == own.course
+
+
+def _integral(points: np.ndarray, density: DensityGrid, w1: float, w2: float, spacing: float = 2.0) -> float:
+    """w1 integral of (1 - F) + w2 length along a polyline, by numpy on a fine spacing (the trapezoid rule)."""
+    total = 0.0
+    for a, b in zip(points[:-1], points[1:], strict=True):
+        length = float(np.hypot(*(b - a)))
+        t = np.linspace(0.0, 1.0, max(2, int(length / spacing) + 1))
+        p = a + t[:, None] * (b - a)
+        total += float(np.trapezoid(w1 * (1.0 - density.values_at(p[:, 0], p[:, 1])) + w2, t * length))
+    return total
+
+
+def test_the_cheapest_guide_follows_the_lane_at_its_integrated_cost():
+    area = channel_area(width=3000.0, island=False)
+    density = lane_density(area, lane_east=2400.0)
+    objective = grounding_aware_objective(1.0, 0.2, density)
+    mesh = area.navigation_mesh(50.0, MESH_EDGE_M)
+    start, goal = np.array([1500.0, 300.0]), np.array([1500.0, 11500.0])
+    guide = cheapest_guide(mesh, start, goal, objective)
+    assert guide.cost == pytest.approx(_integral(guide.points, density, 1.0, 0.2), rel=2e-3)
+    # no dearer than a hand-drawn path that joins the lane and leaves it late
+    by_hand = np.array([start, [2400.0, 1500.0], [2400.0, 10300.0], goal])
+    assert guide.cost <= _integral(by_hand, density, 1.0, 0.2)
+    assert np.abs(guide.points[1:-1, 0] - 2400.0).min() < 100.0
+
+
+def test_density_samples_are_drawn_in_proportion_to_f():
+    res = 100.0
+    east, north = np.arange(0.0, 2000.0, res), np.arange(0.0, 1000.0, res)
+    values = np.exp(-0.5 * ((east[None, :] - 1200.0) / 300.0) ** 2) * (0.5 + north[:, None] / 2000.0)
+    grid = DensityGrid(FRAME.origin_lat, FRAME.origin_lon, 0.0, 0.0, res, values, 300.0, 300.0, 9.0, 1)
+    water = shapely.box(-50.0, -50.0, 1950.0, 950.0)  # the cells' squares exactly
+    sampler = DensitySampler(grid, water)
+    points = sampler.sample(200_000, np.random.default_rng(4))
+    assert shapely.contains_xy(water, points[:, 0], points[:, 1]).all()
+    rows, cols = np.round(points[:, 1] / res).astype(int), np.round(points[:, 0] / res).astype(int)
+    counts = np.bincount(rows * len(east) + cols, minlength=values.size)
+    expected = values.ravel() / values.sum() * len(points)
+    assert chisquare(counts, expected).pvalue > 1e-3
+
+
+def test_the_density_share_of_a_mixture_is_its_share_of_samples():
+    area = channel_area(width=3000.0, island=False)
+    density = lane_density(area, lane_east=2400.0, sigma=60.0)
+    dense = DensitySampler(density, area.geometry)
+    rng = np.random.default_rng(1)
+    for share in (0.0, 0.3, 1.0):
+        points = InformedSampler(area.triangulation_sampler(), area, dense, share).sample(20_000, rng)
+        near_lane = (np.abs(points[:, 0] - 2400.0) < 300.0).mean()
+        uniform_near = 600.0 / 3000.0  # the lane's band is a fifth of the channel
+        assert near_lane == pytest.approx(share * 1.0 + (1.0 - share) * uniform_near, abs=0.02)
+    with pytest.raises(ValueError, match="density_share"):
+        PlannerParameters(density_share=1.5)
+
+
+def test_a_density_without_any_f_in_the_water_leaves_the_search_uniform():
+    area = channel_area(width=2000.0, island=False)
+    empty = dataclasses.replace(lane_density(area, 1000.0), values=np.zeros((4, 4)))
+    assert DensitySampler.over(empty, area.geometry) is None
+    result = plan(problem(area, own_ship(), (1000.0, 11500.0), density=empty), params(iterations=300))
+    assert result.status == Status.NO_RISK and result.waypoints
+
+
+def test_the_identity_cache_keeps_values_for_the_same_objects_only():
+    cache, made = IdentityCache(), []
+
+    class Grid:
+        pass
+
+    def make():
+        made.append(1)
+        return len(made)
+
+    a, b = Grid(), Grid()
+    assert cache.get((a,), 1.0, make) == 1 and cache.get((a,), 1.0, make) == 1
+    assert cache.get((b,), 1.0, make) == 2  # another object, though equal in every field
+    assert cache.get((a,), 2.0, make) == 3  # other parameters
+    assert math.isclose(len(made), 3)
