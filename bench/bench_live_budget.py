@@ -42,12 +42,18 @@ sys.path.insert(0, str(REPO / "bench" / "figures"))
 sys.path.insert(0, str(REPO / "bench"))
 
 import figure_inputs  # noqa: E402  (puts the core packages on sys.path)
+import shapely  # noqa: E402
+from bench_planner import best_at, ompl_runs  # noqa: E402
 from reference_lattice import Field, reference_path  # noqa: E402
 from reference_lattice import segment_costs as reference_costs  # noqa: E402
 
+from garrt_enc.area_builder import build_navigable_area  # noqa: E402
+from garrt_enc.chart_reader import read_charts  # noqa: E402
+from garrt_planner.encounter.kinematics import OwnShip  # noqa: E402
 from garrt_planner.planning.planner import (  # noqa: E402
     PlannerParameters,
     PlanningProblem,
+    Status,
     _validator,
     plan,
     reaction_straight,
@@ -61,6 +67,7 @@ from garrt_planner.planning.scenario import (  # noqa: E402
     planner_parameters,
 )
 from garrt_planner.planning.track import track_polyline  # noqa: E402
+from garrt_planner.search.exact_shortest_path import shortest_path  # noqa: E402
 
 RESULTS = REPO / "bench" / "results" / "live_budget.json"
 SCENARIO_FILES = {
@@ -84,6 +91,15 @@ SHARE_SEEDS = (1, 2, 3, 4, 5)
 OMPL_BUDGETS_S = (0.1, 0.25, 0.5, 1.0, 2.0)
 QUERY_BUDGET_S = 0.25
 SOLVABLE_BUDGET_S = 5.0
+QUERIES = 100
+# (draught, lon/lat geofilter) of the chart's channels and harbour entrances: the winding channel's
+# water, the western shore's rivers, the eastern shore's branching rivers (US4MD81M)
+QUERY_WATERS = ((5.0, (-76.345, 38.78, -76.18, 38.905)), (3.0, (-76.56, 38.83, -76.42, 38.97)),
+                (3.0, (-76.32, 38.57, -76.08, 38.76)))  # fmt: skip
+CHANNEL_HALF_WIDTH_M = 250.0  # query ends lie at most this far from unsafe water: in a channel
+CHANNEL_WATER_SHARE = 0.6
+QUERY_DISTANCE_M = (2000.0, 8000.0)
+KNOT = 1852.0 / 3600.0
 F_SPACING_M = 10.0
 
 
@@ -260,10 +276,115 @@ def share_sweep(case: Case, ref: dict) -> dict:
     return out
 
 
+def w1_zero_against_ompl(case: Case, seeds) -> dict:
+    """w1 = 0 in the winding channel with no turning limit (OMPL's planners have none): GARRT before
+    and after, and OMPL's RRTstar and InformedRRTstar from Python, on the same water at GARRT's margin;
+    cost / exact optimum (visibility graph) at each budget, GARRT's from its trace of one run."""
+    own = dataclasses.replace(case.problem.own_ship, turning_radius=0.0)
+    problem = dataclasses.replace(case.problem, own_ship=own)
+    validator, _ = _validator(problem, case.params, [])
+    water, start, goal = validator.water, own.position, np.asarray(problem.goal, float)
+    progress("w1 = 0: exact optimum (visibility graph)")
+    funnel = problem.area.navigation_mesh(validator.water_margin_m, 250.0).shortest_path(start, goal)
+    optimum, _ = shortest_path(
+        water, start, goal, max_length=1.001 * float(np.hypot(*np.diff(funnel, axis=0).T).sum())
+    )
+    out = {"optimum_m": optimum, "margin_m": validator.water_margin_m}
+    params = dataclasses.replace(case.params, w1=0.0, shortcut=False)
+    for name in ("before", "after"):
+        chosen = planners(params)[name]
+        ratios = {str(b): [] for b in OMPL_BUDGETS_S}
+        for seed in seeds:
+            progress(f"w1 = 0: GARRT {name}, seed {seed}")
+            result = plan(problem, with_budget(chosen, max(OMPL_BUDGETS_S), seed))
+            for b in OMPL_BUDGETS_S:
+                ratios[str(b)].append(best_at(result.trace, b) / optimum)
+        out[f"garrt_{name}"] = {"cost_ratio_median": {b: statistics.median(r) for b, r in ratios.items()},
+                                "cost_ratio_worst": {b: max(r) for b, r in ratios.items()}}  # fmt: skip
+    out["ompl"] = ompl_runs(water, start, goal, optimum, OMPL_BUDGETS_S, seeds[:2])
+    return out
+
+
+def _in_channel(area, rng: np.random.Generator) -> np.ndarray:
+    """A point of a channel: at most CHANNEL_HALF_WIDTH_M from unsafe water, and water covering at most
+    CHANNEL_WATER_SHARE of the disc of twice that radius around it (not the open water along a shore)."""
+    boundary, sampler = area.geometry.boundary, area.triangulation_sampler()
+    while True:
+        point = sampler.sample(1, rng)[0]
+        if shapely.distance(shapely.Point(point), boundary) > CHANNEL_HALF_WIDTH_M:
+            continue
+        disc = shapely.Point(point).buffer(2.0 * CHANNEL_HALF_WIDTH_M)
+        if shapely.intersection(area.geometry, disc).area <= CHANNEL_WATER_SHARE * disc.area:
+            return point
+
+
+def random_query(areas: list, rng: np.random.Generator) -> PlanningProblem | None:
+    """A start and a goal in channels of one water, 2-8 km apart and connected at the ship's margin;
+    the ship heads along the shortest path's first leg (+-20 degrees). None when the draw fails."""
+    area = areas[int(rng.integers(len(areas)))]
+    length, radius = float(rng.uniform(40.0, 150.0)), float(rng.uniform(100.0, 400.0))
+    start, goal = _in_channel(area, rng), _in_channel(area, rng)
+    if not QUERY_DISTANCE_M[0] <= float(np.hypot(*(goal - start))) <= QUERY_DISTANCE_M[1]:
+        return None
+    own = OwnShip(float(start[0]), float(start[1]), 0.0, float(rng.uniform(6.0, 12.0)) * KNOT, length, 0,
+                  area.draught_m, radius)  # fmt: skip
+    validator, _ = _validator(PlanningProblem(area, own, tuple(goal)), PlannerParameters(), [])
+    path = area.navigation_mesh(validator.water_margin_m, 250.0).shortest_path(start, goal)
+    if path is None:
+        return None
+    course = math.atan2(*(path[1] - path[0])) + math.radians(rng.uniform(-20.0, 20.0))
+    own = dataclasses.replace(own, course=course % (2.0 * math.pi))
+    return PlanningProblem(area, own, (float(goal[0]), float(goal[1])), plan_without_risk=True)
+
+
+def channel_queries(count: int, seed: int = 1) -> dict:
+    """Random queries in the chart's channels: NO_PATH at QUERY_BUDGET_S of each planner among the
+    queries shown solvable (a path found by either planner at QUERY_BUDGET_S or SOLVABLE_BUDGET_S)."""
+    chart = read_charts([figure_inputs.CELL])
+    areas = [build_navigable_area(chart, d, 0.5, box, simplify_m=10.0)[0] for d, box in QUERY_WATERS]
+    rng = np.random.default_rng(seed)
+    base = PlannerParameters(w1=0.0)
+    chosen = {name: planners(base)[name] for name in ("before", "after")}
+    counts = {name: {"no_path": 0, "first_solution_s": []} for name in chosen}
+    solvable, unshown, drawn, other = 0, 0, 0, {}
+    while solvable + unshown < count:
+        problem = random_query(areas, rng)
+        if problem is None:
+            continue
+        drawn += 1
+        runs = {n: plan(problem, with_budget(p, QUERY_BUDGET_S, drawn)) for n, p in chosen.items()}
+        statuses = {r.status for r in runs.values()}
+        if statuses - {Status.SUCCESS, Status.NO_RISK, Status.NO_PATH}:
+            key = "/".join(sorted(s.name for s in statuses))
+            other[key] = other.get(key, 0) + 1  # an invalid query (start too near the bank, ...)
+            continue
+        found = any(r.track is not None for r in runs.values())
+        for p in chosen.values():
+            if not found:
+                found = plan(problem, with_budget(p, SOLVABLE_BUDGET_S, drawn)).track is not None
+        if not found:
+            unshown += 1
+            continue
+        solvable += 1
+        for name, result in runs.items():
+            counts[name]["no_path"] += result.track is None
+            if result.first_solution_s is not None:
+                counts[name]["first_solution_s"].append(result.first_solution_s)
+        if solvable % 20 == 0:
+            progress(f"channel queries: {solvable} solvable, {counts}")
+    summary = {name: {"no_path": c["no_path"], "first_solution_s_median": statistics.median(c["first_solution_s"])
+                      if c["first_solution_s"] else None, "first_solution_s_p95": float(np.percentile(
+                      c["first_solution_s"], 95)) if c["first_solution_s"] else None}
+               for name, c in counts.items()}  # fmt: skip
+    return {"solvable": solvable, "not_shown_solvable": unshown, "invalid": other, "budget_s": QUERY_BUDGET_S,
+            "planners": summary, "waters": [{"draught_m": d, "geofilter": list(b)} for d, b in QUERY_WATERS]}  # fmt: skip
+
+
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--seeds", type=int, default=10)
     parser.add_argument("--quick", action="store_true", help="2 seeds, no long reference runs, no sweeps")
+    parser.add_argument("--queries", type=int, default=QUERIES)
     args = parser.parse_args()
     started = time.perf_counter()
     with contextlib.redirect_stdout(io.StringIO()):
@@ -285,7 +406,11 @@ def main() -> int:
             entry["density_share"] = share_sweep(case, ref)
         results["cases"][key] = entry
         write(results, started)
-    results["wall_time_s"] = time.perf_counter() - started
+    progress("w1 = 0 against OMPL in the winding channel")
+    results["w1_zero_winding"] = w1_zero_against_ompl(cases["winding"], seeds[:5])
+    write(results, started)
+    progress("random queries in the chart's channels")
+    results["channel_queries"] = channel_queries(args.queries)
     write(results, started)
     return 0
 

@@ -118,7 +118,10 @@ def convergence(area, optimum: float) -> dict:
     }
 
 
-def ompl_runs(area, optimum: float) -> dict:
+def ompl_runs(geometry, start: np.ndarray, goal: np.ndarray, optimum: float, budgets=BUDGETS_S,
+              seeds=OMPL_SEEDS) -> dict:  # fmt: skip
+    """OMPL's RRTstar and InformedRRTstar on a polygon from Python: path length / optimum per budget
+    (median over seeds) and how many of their paths stay in the water."""
     try:
         from ompl import base as ob
         from ompl import geometric as og
@@ -126,15 +129,14 @@ def ompl_runs(area, optimum: float) -> dict:
     except ImportError as error:
         return {"skipped": f"ompl not importable: {error}"}
     ou.setLogLevel(ou.LogLevel.LOG_NONE) if hasattr(ou, "setLogLevel") else None
-    geometry = area.geometry
     shapely.prepare(geometry)
     x0, y0, x1, y1 = geometry.bounds
     out = {}
     for name in ("RRTstar", "InformedRRTstar"):
-        ratios, in_water = {b: [] for b in BUDGETS_S}, []
-        for seed in OMPL_SEEDS:
+        ratios, in_water = {b: [] for b in budgets}, []
+        for seed in seeds:
             ou.RNG.setSeed(seed)
-            for budget in BUDGETS_S:
+            for budget in budgets:
                 progress(f"OMPL {name}, seed {seed}, {budget} s")
                 space = ob.RealVectorStateSpace(2)
                 bounds = ob.RealVectorBounds(2)
@@ -142,9 +144,9 @@ def ompl_runs(area, optimum: float) -> dict:
                 space.setBounds(bounds)
                 setup = og.SimpleSetup(space)
                 setup.setStateValidityChecker(lambda s: bool(shapely.contains_xy(geometry, s[0], s[1])))
-                start, goal = space.allocState(), space.allocState()
-                start[0], start[1], goal[0], goal[1] = *START, *GOAL
-                setup.setStartAndGoalStates(start, goal, 1.0)
+                start_state, goal_state = space.allocState(), space.allocState()
+                start_state[0], start_state[1], goal_state[0], goal_state[1] = *start, *goal
+                setup.setStartAndGoalStates(start_state, goal_state, 1.0)
                 setup.setOptimizationObjective(
                     ob.PathLengthOptimizationObjective(setup.getSpaceInformation())
                 )
@@ -256,7 +258,7 @@ def main() -> int:
             "optimum_m": optimum,
         },  # fmt: skip
         "convergence_w1_0": convergence(area, optimum),
-        "ompl": ompl_runs(area, optimum),
+        "ompl": ompl_runs(area.geometry, START, GOAL, optimum),
         "rates": rates(area, lane_density(area, exact_path), exact_path),
         "samplers_uninformed": samplers(area, optimum),
     }

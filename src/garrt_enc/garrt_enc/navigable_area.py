@@ -23,7 +23,8 @@ DEFAULT_DRAUGHT_M = 9.5
 DEFAULT_CLEARANCE_M = 0.5  # under-keel clearance of enc_map_node and the scenario files
 # The navigation mesh meshes the eroded water simplified inside itself by this much: the erosion's
 # round corners have many vertices, and the mesh's triangles then stay inside the eroded water.
-MESH_SIMPLIFY_M = 5.0
+MESH_SIMPLIFY_M = 1.0
+MESHES_KEPT = 4  # navigation meshes kept per area (the oldest is dropped)
 
 
 @dataclass
@@ -38,9 +39,7 @@ class NavigableArea:
     clearance_m: float = 0.0
     source: str = ""
     _eroded: dict[float, BaseGeometry] = field(default_factory=dict, init=False, repr=False, compare=False)
-    _meshes: dict[tuple[float, float], NavigationMesh] = field(
-        default_factory=dict, init=False, repr=False, compare=False
-    )
+    _meshes: dict[tuple, NavigationMesh] = field(default_factory=dict, init=False, repr=False, compare=False)
 
     @classmethod
     def from_geometry(
@@ -83,13 +82,20 @@ class NavigableArea:
             self._eroded[distance_m] = eroded
         return self._eroded[distance_m]
 
-    def navigation_mesh(self, distance_m: float, max_edge_m: float) -> NavigationMesh:
-        """The navigation mesh of the water at least `distance_m` from unsafe water (made once per
-        distance and edge length): every point of its triangles lies in `eroded(distance_m)`."""
-        key = (distance_m, max_edge_m)
+    def navigation_mesh(
+        self, distance_m: float, max_edge_m: float, window: tuple[float, float, float, float] | None = None
+    ) -> NavigationMesh:
+        """The navigation mesh of the water at least `distance_m` from unsafe water, within the window
+        (east_min, north_min, east_max, north_max) when one is given: every point of its triangles lies
+        in `eroded(distance_m)`. The last MESHES_KEPT meshes are kept."""
+        key = (distance_m, max_edge_m, window)
         if key not in self._meshes:
-            water = simplify_inside(self.eroded(distance_m), MESH_SIMPLIFY_M)
-            self._meshes[key] = NavigationMesh.of(water, max_edge_m)
+            water = self.eroded(distance_m)
+            if window is not None:
+                water = shapely.intersection(water, shapely.box(*window))
+            self._meshes[key] = NavigationMesh.of(simplify_inside(water, MESH_SIMPLIFY_M), max_edge_m)
+            while len(self._meshes) > MESHES_KEPT:
+                self._meshes.pop(next(iter(self._meshes)))
         return self._meshes[key]
 
     def connected(self, a: tuple[float, float], b: tuple[float, float]) -> bool:

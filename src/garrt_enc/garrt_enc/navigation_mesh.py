@@ -28,6 +28,7 @@ from shapely.geometry.base import BaseGeometry
 
 from garrt_enc.triangulation import triangulate
 
+TAUT_WINDOW = 4  # later corners tested at once when pulling a path taut
 MIN_ANGLE_DEG = 25.0  # of the refined triangles (Shewchuk's Triangle guarantees up to about 33 degrees)
 
 
@@ -176,16 +177,27 @@ class NavigationMesh:
         return self.pulled_taut(funnel(np.asarray(start, float), np.asarray(goal, float), left, right))
 
     def pulled_taut(self, path: np.ndarray) -> np.ndarray:
-        """The path through its corners that each kept corner's farthest visible later corner gives."""
+        """The path through its corners that each kept corner's farthest visible later corner gives
+        (looked for in windows that double while the window's last corner is still visible)."""
         kept, i = [0], 0
         while i < len(path) - 1:
-            later = path[i + 1 :]
-            lines = shapely.linestrings(
-                np.stack([np.repeat(path[i : i + 1], len(later), axis=0), later], axis=1)
-            )
-            seen = np.flatnonzero(shapely.covers(self.water, lines))
-            i = i + 1 + (int(seen[-1]) if len(seen) else 0)
-            kept.append(i)
+            best, window = i + 1, TAUT_WINDOW
+            while True:
+                later = np.arange(best + 1, min(len(path), i + 1 + window))
+                if not len(later):
+                    break
+                lines = shapely.linestrings(
+                    np.stack([np.repeat(path[i : i + 1], len(later), axis=0), path[later]], axis=1)
+                )
+                seen = later[shapely.covers(self.water, lines)]
+                if not len(seen):
+                    break
+                best = int(seen[-1])
+                if best < later[-1]:
+                    break
+                window *= 2
+            kept.append(best)
+            i = best
         return path[kept]
 
     @cached_property

@@ -33,7 +33,7 @@ from garrt_planner.encounter.target_domain import points_in_domains
 from garrt_planner.planning.track import fillet_track
 from garrt_planner.planning.waypoints import Waypoint, make_waypoints
 from garrt_planner.search.cache import IdentityCache
-from garrt_planner.search.guide import MESH_EDGE_M, guide, shortest_guide
+from garrt_planner.search.guide import MESH_EDGE_M, guide, shortest_guide, window
 from garrt_planner.search.motion_validator import MotionValidator
 from garrt_planner.search.objective import DensityField, Objective, grounding_aware_objective
 from garrt_planner.search.rrt_star import Root, RRTStar, SearchParameters, SearchResult, TreePath
@@ -259,8 +259,9 @@ def _validator(problem: PlanningProblem, params: PlannerParameters, assessments:
 def _guides(problem: PlanningProblem, validator: MotionValidator, objective: Objective, root: Root) -> list:
     """Makers of the search's guide paths from the root to the goal, tried in turn: the cheapest path
     under the objective, then (if the ship could not sail that one) the shortest."""
-    mesh = problem.area.navigation_mesh(validator.water_margin_m, MESH_EDGE_M)
-    ends = (root.position, np.asarray(problem.goal, float), objective)
+    goal = np.asarray(problem.goal, float)
+    mesh = problem.area.navigation_mesh(validator.water_margin_m, MESH_EDGE_M, window(root.position, goal))
+    ends = (root.position, goal, objective)
     makers = [lambda: _points(guide(mesh, *ends))]
     if objective.uses_density:
         makers.append(lambda: _points(shortest_guide(mesh, *ends)))

@@ -27,7 +27,21 @@ from garrt_planner.search.objective import DensityTerm, Objective
 from garrt_planner.search.steering import straights
 
 MESH_EDGE_M = 250.0  # the guide mesh's triangles: the cheapest path changes < 0.5 % from 250 m to 75 m
+# The mesh covers the water within a window around start and goal, grown by this share of their
+# distance (at least WINDOW_PAD_M) and snapped outwards to WINDOW_GRID_M, so that replans along one
+# route share a mesh and a large chart costs no more than the part a plan can use.
+WINDOW_PAD_SHARE = 0.5
+WINDOW_PAD_M = 3000.0
+WINDOW_GRID_M = 2000.0
 MIN_SEGMENT_COST = 1e-9  # Dijkstra reads a 0 weight as no edge
+
+
+def window(start: np.ndarray, goal: np.ndarray) -> tuple[float, float, float, float]:
+    """The mesh window of a plan from start to goal (see WINDOW_PAD_SHARE)."""
+    pad = max(WINDOW_PAD_M, WINDOW_PAD_SHARE * float(np.hypot(*(goal - start))))
+    low = np.floor((np.minimum(start, goal) - pad) / WINDOW_GRID_M) * WINDOW_GRID_M
+    high = np.ceil((np.maximum(start, goal) + pad) / WINDOW_GRID_M) * WINDOW_GRID_M
+    return float(low[0]), float(low[1]), float(high[0]), float(high[1])
 
 
 def segment_costs(starts: np.ndarray, ends: np.ndarray, objective: Objective) -> np.ndarray:
