@@ -70,3 +70,20 @@ def test_the_turn_is_checked_where_it_bows_out_not_only_along_its_chord():
     # the same motion from the middle of a channel wide enough for it is in water
     wide = NavigableArea.from_geometry(shapely.box(-400.0, -1000.0, 1000.0, 2000.0), FRAME, draught_m=9.0)
     assert MotionValidator(wide, own, cross_track_allowance_m=0.0).in_water(bow_out)[0]
+
+
+def test_a_motion_is_checked_alike_alone_and_among_others():
+    """A motion's polyline (and so its check) does not depend on the other motions of its batch: a
+    gentle turn checked beside a sharp one gets the chords it gets alone, not the sharp turn's finer ones."""
+    rng = np.random.default_rng(6)
+    starts, courses = rng.uniform(0.0, 400.0, (300, 2)), rng.uniform(-math.pi, math.pi, 300)
+    motions = ShipMotion(RADIUS).to_points(starts, courses, starts + rng.uniform(-1500, 1500, (300, 2)))
+    water = NavigableArea.from_geometry(shapely.box(-600.0, -600.0, 1000.0, 1000.0), FRAME, draught_m=9.0)
+    own = OwnShip(200.0, 200.0, 0.0, 5.0, 20.0, 0, 5.0, RADIUS, beam_m=4.0)
+    validator = MotionValidator(water, own, cross_track_allowance_m=0.0)
+    together = validator.valid(motions, 0.0)
+    assert 0.1 < together.mean() < 0.9  # near the banks: the check decides
+    for i in range(len(motions)):
+        alone = motions.select(np.array([i]))
+        assert np.array_equal(np.unique(alone.points[0], axis=0), np.unique(motions.points[i], axis=0))
+        assert validator.valid(alone, 0.0)[0] == together[i]

@@ -145,23 +145,31 @@ def positions_at(
 
 
 @njit(cache=True)
+def _chords(turn: float, chord_angle: float) -> int:
+    """How many chords of at most chord_angle a turn of `turn` radians takes (0 for no turn)."""
+    return math.ceil(turn / chord_angle) if turn > 0.0 else 0
+
+
+@njit(cache=True)
 def polylines(
     starts: np.ndarray, courses: np.ndarray, rows: np.ndarray, radius: float, chord_angle: float
 ) -> tuple[np.ndarray, np.ndarray]:
     """Points (k, m, 2) along each curve and their arc lengths (k, m): each turn cut into chords of at
-    most `chord_angle`, the same number of points for every curve (short turns repeat points)."""
+    most `chord_angle`, the same number of points for every curve (short turns repeat their last
+    point). A curve's chords do not depend on the other curves of the batch, so that a motion checked
+    among others is checked as it is alone or within its whole track."""
     k = len(courses)
     n1, n2 = 1, 0
     for i in range(k):
-        n1 = max(n1, math.ceil(rows[i, TURN1] / chord_angle))
-        if rows[i, TURN2] > 0.0:
-            n2 = max(n2, math.ceil(rows[i, TURN2] / chord_angle))
+        n1 = max(n1, _chords(rows[i, TURN1], chord_angle))
+        n2 = max(n2, _chords(rows[i, TURN2], chord_angle))
     m = n1 + 2 + n2
     points, lengths = np.empty((k, m, 2)), np.empty((k, m))
     for i in range(k):
         x, y, course, row = starts[i, 0], starts[i, 1], courses[i], rows[i]
+        own1, own2 = max(1, _chords(row[TURN1], chord_angle)), max(1, _chords(row[TURN2], chord_angle))
         for j in range(n1 + 1):
-            phi = row[TURN1] * j / n1
+            phi = row[TURN1] * min(j, own1) / own1
             points[i, j, 0], points[i, j, 1], _ = _arc_point(x, y, course, row[SIDE1], radius, phi)
             lengths[i, j] = radius * phi
         mx, my, mc = _arc_point(x, y, course, row[SIDE1], radius, row[TURN1])
@@ -169,7 +177,7 @@ def polylines(
         points[i, n1 + 1, 0], points[i, n1 + 1, 1] = mx, my
         lengths[i, n1 + 1] = radius * row[TURN1] + row[STRAIGHT]
         for j in range(1, n2 + 1):
-            phi = row[TURN2] * j / n2
+            phi = row[TURN2] * min(j, own2) / own2
             points[i, n1 + 1 + j, 0], points[i, n1 + 1 + j, 1], _ = _arc_point(
                 mx, my, mc, row[SIDE2], radius, phi
             )
