@@ -17,7 +17,7 @@ from garrt_enc.navigable_area import NavigableArea
 from garrt_planner.density.grid import DensityGrid
 from garrt_planner.planning.planner import PlannerParameters, Status, plan
 from garrt_planner.search.cache import IdentityCache
-from garrt_planner.search.guide import MESH_EDGE_M, cheapest_guide
+from garrt_planner.search.guide import MESH_EDGE_M, cheapest_guide, shortest_guide
 from garrt_planner.search.motion_validator import MotionValidator
 from garrt_planner.search.objective import grounding_aware_objective
 from garrt_planner.search.samplers import DensitySampler, InformedSampler
@@ -153,3 +153,16 @@ def test_the_identity_cache_keeps_values_for_the_same_objects_only():
     assert cache.get((b,), 1.0, make) == 2  # another object, though equal in every field
     assert cache.get((a,), 2.0, make) == 3  # other parameters
     assert math.isclose(len(made), 3)
+
+
+def test_no_guide_from_outside_the_mesh_and_the_mesh_keeps_to_its_window():
+    area = channel_area(width=3000.0, island=False)
+    objective = grounding_aware_objective(1.0, 1.0, lane_density(area, 1500.0))
+    box = (0.0, 2000.0, 3000.0, 7000.0)
+    mesh = area.navigation_mesh(50.0, MESH_EDGE_M, box)
+    inside = shapely.intersection(area.eroded(50.0), shapely.box(*box)).buffer(1e-6)
+    assert shapely.covers(inside, shapely.polygons(mesh.vertices[mesh.triangles])).all()
+    start, outside = np.array([1500.0, 3000.0]), np.array([1500.0, 9000.0])  # beyond the window
+    assert cheapest_guide(mesh, start, outside, objective) is None
+    assert shortest_guide(mesh, start, np.array([20.0, 3000.0]), objective) is None  # inside the margin
+    assert cheapest_guide(mesh, start, np.array([1500.0, 6500.0]), objective) is not None

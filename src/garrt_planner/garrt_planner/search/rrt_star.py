@@ -40,9 +40,8 @@ NEAREST_RINGS = 1  # grid rings searched before falling back to a full scan
 # room that nodes within one step rarely have.
 GOAL_REACH_STEPS = 3.0
 COST_TOLERANCE = 1e-9
-INITIAL_CAPACITY = (
-    20000  # nodes the tree's arrays hold before they grow (a large cap is not allocated up front)
-)
+# nodes the tree's arrays hold before they grow (a large iteration cap is not allocated up front)
+INITIAL_CAPACITY = 20000
 # Sailing a guide (adopt_guide): via points at most GUIDE_SPACING_STEPS steps apart along it, each
 # on the guide's course over GUIDE_COURSE_STEPS steps either side; one motion reaches at most
 # GUIDE_REACH_STEPS steps along the guide and may cost GUIDE_COST_SLACK more than the part it replaces.

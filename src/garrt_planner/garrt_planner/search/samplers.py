@@ -14,6 +14,7 @@ in the ellipse.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -138,33 +139,28 @@ class InformedSampler:
         """Up to n density samples (fewer when the informed set holds little of F)."""
         if region is None or not n:
             return self.density.sample(n, rng)
-        out, have = [np.zeros((0, 2))], 0
-        for _ in range(DENSITY_DRAWS):
-            pts = self.density.sample(4 * n, rng)
-            pts = pts[region.contains(pts)]
-            out.append(pts)
-            have += len(pts)
-            if have >= n:
-                break
-        return np.vstack(out)[:n]
+        return _kept_draws(lambda m: self.density.sample(m, rng), region.contains, n, DENSITY_DRAWS)
 
     def _uniform(self, n: int, rng: np.random.Generator, region: Ellipse | None) -> np.ndarray:
         if region is None or not n:
             return self.base.sample(n, rng)
-        from_ellipse = (
-            POINT_IN_WATER_TEST_S * region.area_m2 < self.base.seconds_per_sample * self.area.area_m2
-        )
-        out, have = [], 0
-        for _ in range(MAX_DRAWS):
-            if from_ellipse:
-                pts = region.sample(4 * n, rng)
-                pts = pts[self.area.contains(pts[:, 0], pts[:, 1])]
-            else:
-                pts = self.base.sample(4 * n, rng)
-                pts = pts[region.contains(pts)]
-            out.append(pts)
-            have += len(pts)
-            if have >= n:
-                break
-        pts = np.vstack(out)
-        return pts[:n] if len(pts) else self.base.sample(n, rng)
+        if POINT_IN_WATER_TEST_S * region.area_m2 < self.base.seconds_per_sample * self.area.area_m2:
+            pts = _kept_draws(lambda m: region.sample(m, rng), lambda p: self.area.contains(p[:, 0], p[:, 1]), n,
+                              MAX_DRAWS)  # fmt: skip
+        else:
+            pts = _kept_draws(lambda m: self.base.sample(m, rng), region.contains, n, MAX_DRAWS)
+        return pts if len(pts) else self.base.sample(n, rng)
+
+
+def _kept_draws(draw: Callable[[int], np.ndarray], keep: Callable[[np.ndarray], np.ndarray], n: int,
+                batches: int) -> np.ndarray:  # fmt: skip
+    """Up to n points: batches of 4 n drawn by `draw`, those `keep` accepts, at most `batches` of them."""
+    out, have = [np.zeros((0, 2))], 0
+    for _ in range(batches):
+        pts = draw(4 * n)
+        pts = pts[keep(pts)]
+        out.append(pts)
+        have += len(pts)
+        if have >= n:
+            break
+    return np.vstack(out)[:n]
