@@ -68,6 +68,8 @@ from garrt_planner.planning.scenario import (  # noqa: E402
 )
 from garrt_planner.planning.track import track_polyline  # noqa: E402
 from garrt_planner.search.exact_shortest_path import shortest_path  # noqa: E402
+from garrt_planner.search.objective import grounding_aware_objective  # noqa: E402
+from garrt_planner.search.shortcut import path_cost  # noqa: E402
 
 RESULTS = REPO / "bench" / "results" / "live_budget.json"
 SCENARIO_FILES = {
@@ -139,6 +141,7 @@ class Case:
     field: Field
     water: object  # the water at the planner's margin
     margin_m: float
+    reaction_cost: float  # of the reaction straight, under the scenario's objective
 
 
 def load_cases(traffic: Path) -> dict[str, Case]:
@@ -154,7 +157,11 @@ def load_cases(traffic: Path) -> dict[str, Case]:
         params = planner_parameters(scenario)
         validator, _ = _validator(problem, params, [])
         key = f"{name}{'' if with_targets or name == 'winding' else '_no_targets'}"
-        out[key] = Case(key, problem, params, Field(density), validator.water, validator.water_margin_m)
+        objective = grounding_aware_objective(params.w1, params.w2, density)
+        reaction = path_cost(reaction_straight(problem.own_ship), validator, objective)
+        out[key] = Case(
+            key, problem, params, Field(density), validator.water, validator.water_margin_m, reaction
+        )
     return out
 
 
@@ -164,12 +171,14 @@ def one_plan(case: Case, params: PlannerParameters) -> dict:
     cpu = time.process_time() - cpu
     followable = result.track is not None
     points = track_polyline(result.track) if followable else None
+    # the search's costs start at the end of the reaction straight; the plan's cost includes it
+    reaction = case.reaction_cost if params.w1 == case.params.w1 else 0.0
     return {
         "status": result.status.name,
         "cost": result.cost if followable else None,
         "mean_F": mean_f(points, case.field) if followable else None,
         "first_solution_s": result.first_solution_s,
-        "first_solution_cost": result.trace[0][1] if result.trace else None,
+        "first_solution_cost": result.trace[0][1] + reaction if result.trace else None,
         "iterations": result.iterations,
         "wall_s": result.planning_time_s,
         "cpu_s": cpu,
@@ -261,18 +270,22 @@ def summarise(by_budget: dict[str, list], ref: dict) -> dict:
 
 
 def share_sweep(case: Case, ref: dict) -> dict:
-    """The after-planner's cost / reference for each density share (median over seeds)."""
+    """Cost / reference for each density share (median and worst over seeds), with the guide and
+    without it (the sampling alone)."""
     out = {}
-    for share in SHARES:
-        ratios = {str(b): [] for b in SHARE_BUDGETS_S}
-        for seed in SHARE_SEEDS:
-            for budget in SHARE_BUDGETS_S:
-                run = one_plan(
-                    case, with_budget(dataclasses.replace(case.params, density_share=share), budget, seed)
-                )
-                ratios[str(budget)].append(run["cost"] / ref["cost"] if run["cost"] is not None else math.inf)
-        out[str(share)] = {b: {"median": statistics.median(r), "worst": max(r)} for b, r in ratios.items()}
-        progress(f"{case.name}: density share {share:g} done")
+    for guided in (True, False):
+        for share in SHARES:
+            ratios = {str(b): [] for b in SHARE_BUDGETS_S}
+            params = dataclasses.replace(case.params, density_share=share, guide=guided)
+            for seed in SHARE_SEEDS:
+                for budget in SHARE_BUDGETS_S:
+                    run = one_plan(case, with_budget(params, budget, seed))
+                    ratios[str(budget)].append(
+                        run["cost"] / ref["cost"] if run["cost"] is not None else math.inf
+                    )
+            key = f"{'guide' if guided else 'no guide'}, share {share:g}"
+            out[key] = {b: {"median": statistics.median(r), "worst": max(r)} for b, r in ratios.items()}
+            progress(f"{case.name}: {key} done")
     return out
 
 

@@ -26,6 +26,7 @@ import fig4_encounters  # noqa: E402
 import fig5_sampling  # noqa: E402
 import fig6_planner  # noqa: E402
 import fig7_density  # noqa: E402
+import fig8_live_budget  # noqa: E402
 import figure_inputs  # noqa: E402  (puts the core packages on sys.path)
 import matplotlib  # noqa: E402
 import numpy as np  # noqa: E402
@@ -41,8 +42,9 @@ FIGURE_SCRIPTS = {
     "fig5_sampling": fig5_sampling,
     "fig6_planner": fig6_planner,
     "fig7_density": fig7_density,
+    "fig8_live_budget": fig8_live_budget,
 }
-BENCH_RESULTS = ("chart", "density", "sampling", "planner")
+BENCH_RESULTS = ("chart", "density", "sampling", "planner", "live_budget")
 
 
 def machine() -> dict:

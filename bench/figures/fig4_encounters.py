@@ -1,8 +1,10 @@
 """Fig. 4: the overtaking and head-on encounters on US4MD81M, density-weighted path vs the w1 = 0 path.
 
 Each scenario of config/ is planned as `garrt plan` plans it, with the density of the traffic that
-`garrt traffic` generated on the chart (vessels at least as deep as the own ship), once with the
-scenario's weights and once with w1 = 0; both plans are checked by garrt_planner.planning.verify.
+`garrt traffic` generated on the chart (vessels at least as deep as the own ship): with the scenario's
+weights in its own live budget (the figure's solid track) and with an iteration cap (reproducible),
+and with w1 = 0; every plan is checked by garrt_planner.planning.verify. Costs are set against the
+converged reference of bench/bench_live_budget.py (live_budget.json) for the same scenario.
 """
 
 from __future__ import annotations
@@ -12,7 +14,7 @@ import json
 from pathlib import Path
 
 import numpy as np
-from figure_inputs import FIGURES_DIR, SCENARIOS, checked_png, chesapeake_traffic, progress
+from figure_inputs import FIGURES_DIR, SCENARIOS, checked_png, chesapeake_traffic, load_result, progress
 
 from garrt_planner.cli.plan import plan_json
 from garrt_planner.planning.planner import plan
@@ -43,9 +45,10 @@ def mean_density_along(points: np.ndarray, density) -> float:
     return float(np.mean(density.values_at(east, north)))
 
 
-def _summary(result, scenario, density) -> dict:
+def _summary(result, scenario, density, reference: float | None) -> dict:
     followable = result.points is not None
     return {
+        "cost_over_reference": result.cost / reference if followable and reference else None,
         "status": result.status.name,
         "encounter": result.encounter.name,
         "length_m": result.length_m,
@@ -60,7 +63,7 @@ def _summary(result, scenario, density) -> dict:
     }
 
 
-def encounter(name: str, scenario_path: Path, traffic: Path, out_dir: Path) -> dict:
+def encounter(name: str, scenario_path: Path, traffic: Path, out_dir: Path, reference: dict | None) -> dict:
     progress(f"Fig. 4: planning {name}")
     scenario = load_scenario(scenario_path)
     scenario = dataclasses.replace(scenario, density={**DENSITY_DEFAULTS, "ais": [traffic]})
@@ -73,9 +76,11 @@ def encounter(name: str, scenario_path: Path, traffic: Path, out_dir: Path) -> d
     weighted = plan(problem, params)
     in_scenario_budget = plan(problem, scenario_params)
     shortest = plan(problem, dataclasses.replace(params, w1=0.0))
-    title = (f"{scenario.name}: w1 = {params.w1:g} (solid) vs w1 = 0 (dashed)\n"
-             f"F: generated traffic, D >= {scenario.own_ship.draught_m:g} m; {ITERATIONS:,} iterations per plan")  # fmt: skip
-    path = checked_png(plot_plan(out_dir / f"fig4_{name}.png", problem, weighted, shortest, title))
+    budget = scenario_params.search.time_budget_s
+    title = (f"{scenario.name}: w1 = {params.w1:g} in the live budget of {budget:g} s (solid) vs w1 = 0 (dashed)\n"
+             f"F: generated traffic, D >= {scenario.own_ship.draught_m:g} m")  # fmt: skip
+    path = checked_png(plot_plan(out_dir / f"fig4_{name}.png", problem, in_scenario_budget, shortest, title))
+    cost = (reference or {}).get("cost")
     return {
         "figure": path.name,
         "scenario": scenario_path.name,
@@ -84,16 +89,19 @@ def encounter(name: str, scenario_path: Path, traffic: Path, out_dir: Path) -> d
         "iterations": ITERATIONS,
         "scenario_time_budget_s": scenario_params.search.time_budget_s,
         "density_positions": density.positions,
-        "weighted": _summary(weighted, scenario, density),
-        "shortest_w1_0": _summary(shortest, scenario, density),
-        "weighted_in_scenario_budget": _summary(in_scenario_budget, scenario, density),
+        "reference": reference,
+        "weighted": _summary(weighted, scenario, density, cost),
+        "shortest_w1_0": _summary(shortest, scenario, density, None),  # its cost is the length alone
+        "weighted_in_scenario_budget": _summary(in_scenario_budget, scenario, density, cost),
     }
 
 
 def make(out_dir: Path = FIGURES_DIR) -> dict:
     out_dir.mkdir(parents=True, exist_ok=True)
     traffic, _ = chesapeake_traffic()
-    return {name: encounter(name, path, traffic, out_dir) for name, path in SCENARIOS.items()}
+    cases = (load_result("live_budget") or {}).get("cases", {})
+    return {name: encounter(name, path, traffic, out_dir, (cases.get(name) or {}).get("reference"))
+            for name, path in SCENARIOS.items()}  # fmt: skip
 
 
 if __name__ == "__main__":

@@ -136,8 +136,8 @@ def density_section(fig: dict) -> str:
 
 def _plan_row(name: str, label: str, plan: dict) -> list:
     return [name, label, plan["status"], f"{plan['length_m'] / 1000:.2f}", f"{plan['cost']:.0f}",
-            _s(plan["mean_F_along_path"], 3), f"{plan['iterations']:,}", f"{plan['planning_time_s']:.1f}",
-            len(plan["violations"])]  # fmt: skip
+            _s(plan.get("cost_over_reference"), 3), _s(plan["mean_F_along_path"], 3), f"{plan['iterations']:,}",
+            f"{plan['planning_time_s']:.1f}", len(plan["violations"])]  # fmt: skip
 
 
 def encounter_section(fig: dict) -> str:
@@ -148,30 +148,38 @@ def encounter_section(fig: dict) -> str:
         text += _image(e["figure"], f"Fig. 4: {name}") + "\n"
     rows = []
     for name, e in fig.items():
-        rows.append(_plan_row(name, f"w1 = {e['w1']:g}, w2 = {e['w2']:g}", e["weighted"]))
-        rows.append(_plan_row(name, "w1 = 0", e["shortest_w1_0"]))
-    for name, e in fig.items():
         rows.append(_plan_row(name, f"w1 = {e['w1']:g}, {e['scenario_time_budget_s']:g} s budget",
                               e["weighted_in_scenario_budget"]))  # fmt: skip
+        rows.append(
+            _plan_row(
+                name, f"w1 = {e['w1']:g}, w2 = {e['w2']:g}, {e['iterations']:,} iterations", e["weighted"]
+            )
+        )
+        rows.append(_plan_row(name, "w1 = 0", e["shortest_w1_0"]))
     any_e = next(iter(fig.values()))
     text += (
         f"\nEach scenario of `config/` planned with the density of the generated traffic of vessels at "
-        f"least as deep as the own ship ({any_e['density_positions']:,} positions), {any_e['iterations']:,} "
-        "iterations per plan and no time budget, so that each plan is the same on every run (the last rows: "
-        f"the weighted plan with the scenarios' own budget of {any_e['scenario_time_budget_s']:g} s); each plan checked by `garrt_planner.planning.verify` against the unsimplified chart and the "
-        "targets' motion. Mean F: the normalised density averaged along the path.\n\n"
+        f"least as deep as the own ship ({any_e['density_positions']:,} positions): the figures show the weighted "
+        f"plan made in the scenarios' own live budget of {any_e['scenario_time_budget_s']:g} s (solid) and the "
+        f"w1 = 0 plan (dashed); the table adds the weighted plan with {any_e['iterations']:,} iterations and no "
+        "time budget, the same on every run. Each plan is checked by `garrt_planner.planning.verify` against the "
+        "unsimplified chart and the targets' motion. Mean F: the normalised density averaged along the track. "
+        "Cost / reference: the weighted plans against the converged reference of the live-budget benchmark "
+        "below (a w1 = 0 plan's cost is its length).\n\n"
     )
-    text += _table(["scenario", "weights", "status", "length [km]", "cost", "mean F", "iterations", "time [s]",
-                    "violations"], rows)  # fmt: skip
+    text += _table(["scenario", "plan", "status", "length [km]", "cost", "cost / reference", "mean F", "iterations",
+                    "time [s]", "violations"], rows)  # fmt: skip
     text += "\n"
     for name, e in fig.items():
-        w, s = e["weighted"], e["shortest_w1_0"]
+        w, s = e["weighted_in_scenario_budget"], e["shortest_w1_0"]
+        ref = e.get("reference") or {}
         if w["mean_F_along_path"] is not None and s["mean_F_along_path"] is not None:
             text += (
-                f"\n- {name}: the density-weighted path is {100 * (w['length_m'] / s['length_m'] - 1):+.1f} % "
-                f"longer than the w1 = 0 path and sails where F averages {w['mean_F_along_path']:.3f} instead of "
-                f"{s['mean_F_along_path']:.3f}; its first solution cost {_s(w['first_solution_cost'], 0)}, "
-                f"the final {w['cost']:.0f}."
+                f"\n- {name}: in {e['scenario_time_budget_s']:g} s the density-weighted track is "
+                f"{100 * (w['length_m'] / s['length_m'] - 1):+.1f} % longer than the w1 = 0 track and sails where F "
+                f"averages {w['mean_F_along_path']:.3f} (the reference path: {_s(ref.get('mean_F'), 3)}) instead of "
+                f"{s['mean_F_along_path']:.3f}; its first solution cost {_s(w['first_solution_cost'], 0)} after "
+                f"{_ms(w['first_solution_s'])}, the final {w['cost']:.0f}."
             )
     return text + "\n"
 
@@ -272,6 +280,147 @@ def planner_section(fig: dict) -> str:
     samplers = fig.get("samplers_uninformed")
     if samplers and "note" in samplers:
         text += f"\nNote in `planner.json` on the samplers: {samplers['note']}.\n"
+    return text
+
+
+def _ratio(value: float | None) -> str:
+    return "no path" if value is None else f"{value:.3f}"
+
+
+LIVE_PLANNERS = {"paper": "paper's RRT*", "before": "before the guide", "after": "with the guide"}
+
+
+def _goal_lines(name: str, case: dict) -> list[str]:
+    """The issue's goals for the planner with the guide, each checked against this run's numbers."""
+    at_1 = case["summary"]["after"]["1.0"]
+    first = case["summary"]["after"]["0.1"]
+    ok = lambda flag: "met" if flag else "**not met**"  # noqa: E731
+    lines = [
+        f"{name}: at 1 s median {_ratio(at_1['ratio_median'])} (goal <= 1.02: "
+        f"{ok(at_1['ratio_median'] is not None and at_1['ratio_median'] <= 1.02)}), worst {_ratio(at_1['ratio_worst'])} "
+        f"(<= 1.05: {ok(at_1['ratio_worst'] is not None and at_1['ratio_worst'] <= 1.05)}), mean F "
+        f"{_s(at_1['mean_F_median'], 3)} against the reference's {_s(case['reference']['mean_F'], 3)} (largest gap "
+        f"{_s(at_1['mean_F_gap_worst'], 3)}; goal <= 0.03: "
+        f"{ok(at_1['mean_F_gap_worst'] is not None and at_1['mean_F_gap_worst'] <= 0.03)})",
+    ]
+    if first["first_solution_s_worst"] is not None:
+        lines.append(
+            f"first solution in the 0.1 s plans: median {1e3 * first['first_solution_s_median']:.0f} ms, slowest "
+            f"{1e3 * first['first_solution_s_worst']:.0f} ms, at {_ratio(first['first_solution_ratio_median'])} x the "
+            f"reference (median); {first['no_path']} of the 0.1 s plans without a path"
+        )
+    return lines
+
+
+def live_budget_section(fig: dict) -> str:
+    text = "## Live budget: w1 > 0 plans within 1 s\n\n"
+    if _missing(fig):
+        return text + _missing(fig) + "\n"
+    text += _image(fig["figure"], "Cost against the converged reference vs time budget") + "\n\n"
+    cases = fig["cases"]
+    seeds = len(fig["seeds"])
+    load = fig["machine"]["load_average_at_start"][0]
+    text += (
+        f"From `live_budget.json` (`bench/bench_live_budget.py`): w1 = 1, w2 = 1 on the Chesapeake head-on and "
+        "overtaking with and without their targets and the winding channel (`config/chesapeake_winding.yaml`), "
+        f"each with the density of the generated traffic (as Fig. 4); {seeds} seeds; at each seed and budget the "
+        "three planners plan one after the other. All three plan the swept track (reaction straight, turns of the "
+        "turning radius, the lateral margin, the targets' comfort zones). The paper's RRT*: uniform triangle "
+        "samples, no informed set, no shortening. Before the guide: the planner as it was (its plans equal the "
+        "current planner's with `guide=False, density_share=0`, same seed and iteration cap). With the guide: the "
+        "navigation mesh's cheapest path sailed into the tree, half of the samples drawn in proportion to F.\n\n"
+        "**Reference.** The lower of (a) the 16-connected lattice shortest path at 25 m over the same cost "
+        "(`bench/reference_lattice.py`, independent of the planner: its own F lookup, integral and shortening) in "
+        "the water eroded by the planner's margin, from the end of the reaction straight, plus that straight's "
+        "cost; and (b) the best plan of the planner's own 60-s runs. The lattice has no turning radius, no start "
+        "course and no targets, so it bounds the planner's cost from below up to its own discretisation: a ratio "
+        "below 1 is the lattice's 25 m discretisation, a ratio above 1 the price of the turns and targets the "
+        "planner must keep (compare it with the 60-s runs in the table).\n\n"
+    )
+    budgets = sorted(next(iter(cases.values()))["summary"]["after"], key=float)
+    rows = []
+    for name, case in cases.items():
+        ref = case["reference"]
+        runs = (ref.get("long_runs") or {}).get("costs") or []
+        lattice = (ref.get("lattice") or {}).get("cost")
+        for planner, label in LIVE_PLANNERS.items():
+            summary = case["summary"][planner]
+            rows.append(
+                [
+                    name if planner == "paper" else "",
+                    label,
+                    *[
+                        f"{_ratio(summary[b]['ratio_median'])} / {_ratio(summary[b]['ratio_worst'])}"
+                        for b in budgets
+                    ],
+                ]
+            )
+        rows.append(["", f"reference {ref['cost']:,.0f} ({ref['source']}); lattice {_s(lattice, 0)}, best 60-s run "
+                     f"{_s(min(runs) if runs else None, 0)}", *[""] * len(budgets)])  # fmt: skip
+    text += _table(
+        ["case", "planner (cost / reference: median / worst)", *[f"{float(b):g} s" for b in budgets]], rows
+    )
+    text += "\n\n" + "\n".join(
+        f"- {line}." for name, case in cases.items() for line in _goal_lines(name, case)
+    )
+    text += (
+        f"\n\nThe machine is shared: 1-minute load {load:.1f} at the start, "
+        + ", ".join(
+            f"{n} {min(c['load_average_1min']):.1f}-{max(c['load_average_1min']):.1f}"
+            for n, c in cases.items()
+        )
+        + " during the cases; the plans got "
+        + ", ".join(f"{100 * c['summary']['after']['1.0']['cpu_share_median']:.0f} %" for c in cases.values())
+        + " of a core (median CPU / wall time of the 1 s plans with the guide).\n"
+    )
+    shares = {n: c["density_share"] for n, c in cases.items() if "density_share" in c}
+    if shares:
+        sweep = next(iter(shares.values()))
+        values = sorted({key.split("share ")[1] for key in sweep}, key=float)
+        budgets = list(next(iter(sweep.values())))
+        rows = [[n, mode, f"{float(b):g} s", *[_ratio(s[f"{mode}, share {v}"][b]["median"]) for v in values]]
+                for n, s in shares.items() for mode in ("guide", "no guide") for b in budgets]  # fmt: skip
+        text += (
+            "\nThe density share (samples drawn in proportion to F, the rest uniform), median cost / reference of "
+            "5 seeds, with the guide and with sampling alone:\n\n"
+        )
+        text += _table(["case", "search", "budget", *[f"share {v}" for v in values]], rows) + "\n"
+    zero = fig.get("w1_zero_winding")
+    if zero:
+        curves = {f"GARRT {k.removeprefix('garrt_')} (median)": v["cost_ratio_median"] for k, v in zero.items()
+                  if k.startswith("garrt_")}  # fmt: skip
+        curves |= {f"OMPL {k} (median)": v["cost_ratio_median"] for k, v in zero.get("ompl", {}).items()
+                   if isinstance(v, dict) and "cost_ratio_median" in v}  # fmt: skip
+        times = sorted(next(iter(curves.values())), key=float)
+        text += (
+            f"\nw1 = 0 in the winding channel, no turning limit (OMPL's planners have none), all on the water at "
+            f"GARRT's margin ({zero['margin_m']:.0f} m); cost / exact optimum ({zero['optimum_m'] / 1000:.3f} km, "
+            "visibility graph):\n\n"
+        )
+        text += _table(["planner", *[f"{float(t):g} s" for t in times]],
+                       [[k, *[_ratio(v.get(t)) for t in times]] for k, v in curves.items()]) + "\n"  # fmt: skip
+        inside = {
+            k: v.get("paths_inside_water") for k, v in zero.get("ompl", {}).items() if isinstance(v, dict)
+        }
+        if inside:
+            text += "\nOMPL paths that stay in the water (it checks motions at points): " + ", ".join(
+                f"{k} {v}" for k, v in inside.items()) + ".\n"  # fmt: skip
+    queries = fig.get("channel_queries")
+    if queries:
+        waters = "; ".join(f"D = {w['draught_m']:g} m in {w['geofilter']}" for w in queries["waters"])
+        text += (
+            f"\nRandom queries in the chart's channels ({waters}): both ends at most 250 m from unsafe water with "
+            "water covering at most 60 % of the 500 m disc around them, 2-8 km apart, ships of 40-150 m turning at "
+            f"100-400 m heading along the channel. {queries['solvable']} queries shown solvable (a path by either "
+            f"planner at {queries['budget_s']:g} s or at 5 s), {queries['not_shown_solvable']} not, invalid draws "
+            f"{queries['invalid'] or 'none'}. Without a path at {queries['budget_s']:g} s: "
+            + ", ".join(
+                f"{LIVE_PLANNERS[n]} {p['no_path']} of {queries['solvable']} (first solution median "
+                f"{_ms(p['first_solution_s_median'])}, 95th percentile {_ms(p['first_solution_s_p95'])})"
+                for n, p in queries["planners"].items()
+            )  # fmt: skip
+            + ".\n"
+        )
     return text
 
 
@@ -424,12 +573,14 @@ def write_results(path: Path, report: dict, bench: dict) -> None:
         sampling_section(figures["fig5_sampling"]),
         table1_section(figures["fig5_sampling"]),
         planner_section(figures["fig6_planner"]),
+        live_budget_section(figures["fig8_live_budget"]),
         kde_section(figures["fig7_density"]),
         comparison_section(report),
         not_reproduced(figures["fig3_densities"]),
     ]
     seconds = ", ".join(f"{name} {t:.0f} s" for name, t in report["seconds"].items())
-    benches = {"chart": None, "density": "total_s", "sampling": "total_s", "planner": "wall_time_s"}
+    benches = {"chart": None, "density": "total_s", "sampling": "total_s", "planner": "wall_time_s",
+               "live_budget": "wall_time_s"}  # fmt: skip
     bench_s = ", ".join(
         f"{name} {bench[name][key]:.0f} s"
         if bench.get(name) and key in bench[name]
