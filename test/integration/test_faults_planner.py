@@ -34,13 +34,14 @@ def state(vessel, frame, mmsi: int) -> VesselState:
     )  # fmt: skip
 
 
-def start_nodes(launch, scenario, **planner_overrides):
-    """enc_map_node and planner_node for a scenario; returns (map process, planner process)."""
+def start_nodes(launch, scenario, activate: bool = True, **planner_overrides):
+    """enc_map_node and planner_node for a scenario, both brought up (the planner only with
+    `activate`); returns (map process, planner process)."""
     from garrt_planner.bridge.suite_setup import enc_map_parameters, planner_parameters
 
     chart = launch("garrt_enc", "enc_map_node", parameters=enc_map_parameters(scenario))
     parameters = {**planner_parameters(scenario), "assess_period_s": 0.25, **planner_overrides}
-    return chart, launch("garrt_planner", "planner_node", parameters=parameters)
+    return chart, launch("garrt_planner", "planner_node", activate=activate, parameters=parameters)
 
 
 class Traffic:

@@ -29,6 +29,7 @@ ROSDEP_KEYS = {
     "rosbags": "python3-rosbags-pip",
     "pyarrow": "python3-pyarrow",
     "dask": "python3-dask",
+    "tqdm": "python3-tqdm",
     "numba": "python3-numba",
     "dask.distributed": "python3-distributed",  # dask's distributed scheduler is a distribution of its own
     "setuptools": "python3-setuptools",

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import array
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
@@ -29,7 +30,8 @@ class ParameterSpec:
     string (or every element of a string list) may take; `sizes` the lengths a list may have. An
     empty-list default says nothing about the element type: give `array_type` for those.
     `read_only` parameters are set at start-up only (a run-time change is refused). Numbers must be
-    finite, except NaN where the default is NaN (it means "not set").
+    finite, except NaN where the default is NaN (it means "not set"). `check(value)` returns why a
+    value is not allowed, for what the rest cannot say (e.g. a list of latitude/longitude pairs).
     """
 
     name: str
@@ -41,6 +43,7 @@ class ParameterSpec:
     choices: tuple = ()
     sizes: tuple[int, ...] = ()
     read_only: bool = False
+    check: Callable[[Any], str | None] | None = None
 
 
 def _descriptor(spec: ParameterSpec) -> ParameterDescriptor:
@@ -124,7 +127,7 @@ def _check(spec: ParameterSpec, value: Any) -> str | None:
                 return f"{spec.name} must be in [{spec.minimum}, {spec.maximum}], got {element}"
         if spec.choices and element not in spec.choices:
             return f"{spec.name} must be one of {', '.join(map(str, spec.choices))}; got {element!r}"
-    return None
+    return None if spec.check is None else spec.check(list(elements) if is_list else value)
 
 
 def _means_unset(spec: ParameterSpec) -> bool:

@@ -26,28 +26,21 @@ from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.parameter import Parameter
-from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 from rclpy.signals import SignalHandlerOptions
 
 from garrt_enc.area_message import from_message as area_from_message
 from garrt_enc.errors import InputError
+from garrt_enc.ros_qos import LATCHED, LATCHED_GRIDS
 from garrt_msgs.msg import DensityGrid as DensityGridMsg
 from garrt_msgs.msg import NavigableArea, VesselState, VesselStateArray, WaypointSequence
 from garrt_planner.bridge.record import PlanRecord, SimRecord
 from garrt_planner.bridge.suite_setup import LIFECYCLE_MANAGER, SimSetup
+from garrt_planner.density.experience import experience_class
+from garrt_planner.density.grid import DensityGrid
 from garrt_planner.encounter.colregs import Encounter
 from garrt_planner.nodes.density_message import from_message as grid_from_message
 from garrt_planner.planning.planner import Status
 
-LATCHED = QoSProfile(
-    depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL
-)
-LATCHED_GRIDS = QoSProfile(
-    history=HistoryPolicy.KEEP_LAST,
-    depth=16,
-    reliability=ReliabilityPolicy.RELIABLE,
-    durability=DurabilityPolicy.TRANSIENT_LOCAL,
-)
 CHART_TIMEOUT_S = 180.0  # wall time for the navigable area of a large chart
 DENSITY_TIMEOUT_S = 300.0
 DISCOVERY_TIMEOUT_S = 30.0  # discovery between processes sometimes takes 2-3 s; allow for load
@@ -154,6 +147,7 @@ class Recorder:
         self.plans: list[PlanRecord] = []
         self.statuses: dict[str, tuple[str, str]] = {}
         self.area = None
+        self.grids: dict[float, DensityGrid] = {}
         self.density = None
         node = self.node
         node.create_subscription(VesselState, "own_ship/state", self._on_own, 1000)
@@ -192,9 +186,9 @@ class Recorder:
 
     def _on_grid(self, msg: DensityGridMsg) -> None:
         grid = grid_from_message(msg)
-        fits = grid.min_draught_m <= self.draught_m
-        if fits and (self.density is None or grid.min_draught_m > self.density.min_draught_m):
-            self.density = grid  # the class the planner uses: the largest <= the own draught
+        self.grids[grid.min_draught_m] = grid
+        chosen = experience_class(self.grids, self.draught_m)
+        self.density = self.grids[chosen.min_draught_m]  # the class the planner uses
 
     def _on_diagnostics(self, msg: DiagnosticArray) -> None:
         for status in msg.status:

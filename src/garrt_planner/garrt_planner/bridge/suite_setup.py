@@ -28,6 +28,7 @@ from garrt_enc.errors import InputError
 from garrt_enc.local_frame import LocalFrame
 from garrt_planner.encounter.kinematics import default_yaw_time_constant
 from garrt_planner.planning.scenario import (
+    DENSITY_DEFAULTS,
     DENSITY_PAD_BANDWIDTHS,
     GeoVessel,
     Scenario,
@@ -39,7 +40,7 @@ if TYPE_CHECKING:
     from garrt_enc.chart_reader import ChartData
 
 # The lifecycle nodes of the suite, in bring-up order, and the node that brings them up.
-MANAGED_NODES = ("enc_map_node", "density_node")
+MANAGED_NODES = ("enc_map_node", "density_node", "planner_node")
 LIFECYCLE_MANAGER = "lifecycle_manager"
 HISTORY_FILE = "historical_ais.nmea"  # generated historical AIS of a synthetic chart, in the output directory
 DENSITY_CACHE = "density_cache"  # density_node's grid cache, in the output directory
@@ -112,7 +113,7 @@ def map_frame(scenario: Scenario) -> LocalFrame:
 def density_bbox(chart_bounds: tuple[float, float, float, float], scenario: Scenario) -> list[float]:
     """The density region R: the chart (or its geofilter) grown by DENSITY_PAD_BANDWIDTHS bandwidths."""
     box = list(scenario.chart.get("geofilter") or chart_bounds)
-    bandwidth_m = scenario.density["bandwidth_m"] if scenario.density else 200.0
+    bandwidth_m = (scenario.density or DENSITY_DEFAULTS)["bandwidth_m"]
     pad_lat = DENSITY_PAD_BANDWIDTHS * bandwidth_m / 111_320.0
     pad_lon = pad_lat / max(math.cos(math.radians(0.5 * (box[1] + box[3]))), 1e-6)
     return [float(v) for v in (box[0] - pad_lon, box[1] - pad_lat, box[2] + pad_lon, box[3] + pad_lat)]
@@ -151,10 +152,10 @@ def density_parameters(
     else:
         grid["ais_paths"] = [str(p) for p in (density_ais or density["ais"])]
         grid["bbox"] = density_bbox(chart_bounds, scenario)
-        grid["bandwidth_m"] = float(density.get("bandwidth_m", 200.0))
-        grid["resolution_m"] = float(density.get("resolution_m", 50.0))
-        if "sog_kn" in density:
-            grid["sog_min_kn"], grid["sog_max_kn"] = (float(v) for v in density["sog_kn"])
+        settings = {**DENSITY_DEFAULTS, **density}
+        grid["bandwidth_m"] = float(settings["bandwidth_m"])
+        grid["resolution_m"] = float(settings["resolution_m"])
+        grid["sog_min_kn"], grid["sog_max_kn"] = (float(v) for v in settings["sog_kn"])
     if cache_dir is not None:
         grid["cache_dir"] = str(cache_dir)
     return grid
@@ -167,12 +168,17 @@ def planner_parameters(scenario: Scenario) -> dict[str, Any]:
         "own_length_m": float(own.length_m),
         "own_draught_m": float(own.draught_m),
         "own_turning_radius_m": float(own.turning_radius_m),
+        "own_beam_m": float(own.beam_m) if own.beam_m is not None else math.nan,
+        "own_yaw_time_constant_s": yaw_time_constant(own),  # as own_ship_node's ship model has it
         "w1": float(planner["w1"]),
         "w2": float(planner["w2"]),
         "time_budget_s": float(planner["time_budget_s"]),
         "max_iterations": int(planner["max_iterations"]),
         "step_m": float(planner["step_m"]),
         "seed": int(planner["seed"]),
+        "cross_track_allowance_m": math.nan
+        if planner["cross_track_allowance_m"] is None
+        else float(planner["cross_track_allowance_m"]),
         "nominal_route_latlon": [float(v) for point in route_latlon(scenario) for v in point],
     }
 

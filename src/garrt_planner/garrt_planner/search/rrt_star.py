@@ -476,12 +476,15 @@ class RRTStar:
         deadline: float | None = None,
         guides: Sequence[Callable[[], np.ndarray | None]] = (),
         started_at: float | None = None,
+        stop: Callable[[int, float], bool] | None = None,
     ) -> SearchResult:
         """Search until the iteration cap or the time budget; `deadline` (a time.perf_counter() value)
         ends it earlier, so a caller can count its own set-up against the budget. `guides`: makers of
         guide polylines, sailed into the tree (adopt_guide) in turn until one reaches the goal, before
         the first iteration.
-        `started_at` (a time.perf_counter() value, default now): when the budget and the trace start."""
+        `started_at` (a time.perf_counter() value, default now): when the budget and the trace start.
+        `stop(iterations, best cost)`, asked where the deadline is checked, ends it when it returns True
+        (a cancel)."""
         params = self.params
         t_start = time.perf_counter() if started_at is None else started_at
         deadline = min(
@@ -498,7 +501,11 @@ class RRTStar:
                 self.adopt_guide(guide, deadline)
                 self._note_best(t_start, trace)
         iterations = 0
-        while iterations < max_iterations and time.perf_counter() < deadline:
+        while (
+            iterations < max_iterations
+            and time.perf_counter() < deadline
+            and not (stop is not None and stop(iterations, self.best_cost))
+        ):
             iterations += 1
             sample = self._next_sample()
             new = self._extend(sample, self._nearest(sample))
