@@ -21,6 +21,7 @@ REFUSED = {  # value -> a part of the reason
     "w1": (math.nan, "out of range"),
     "w2": (2, "type"),  # an integer for a double
     "time_budget_s": (120.0, "out of range"),
+    "density_share": (1.5, "out of range"),
     "nominal_route_latlon": ([55.5, 10.5, 55.6], "2 points or more"),
     "nominal_route_durability": ("volatile", "read-only"),
     "frame_id": ("odom", "read-only"),

@@ -10,7 +10,16 @@ import math
 import numpy as np
 import pytest
 import shapely
-from planner_fixtures import FRAME, assert_verified, channel_area, lane_density, own_ship, params, problem
+from planner_fixtures import (
+    FRAME,
+    assert_verified,
+    channel_area,
+    lane_density,
+    own_ship,
+    params,
+    problem,
+    target,
+)
 from scipy.stats import chisquare
 
 from garrt_enc.navigable_area import NavigableArea
@@ -74,6 +83,25 @@ def test_every_motion_of_an_adopted_guide_is_valid_and_its_costs_are_the_objecti
     # the first motion leaves the root on the root's course (no turn on the spot)
     first = search._curves_into(np.array([nodes[search.parent[nodes] == 0][0]]))
     assert first.course[0] == own.course
+
+
+def test_a_guide_the_ship_cannot_sail_to_the_goal_leaves_the_tree_as_it_was():
+    """Head-on on one line: the straight guide runs through the target's comfort zone (the ships meet
+    about 3.4 km north, on the line), so no motion along it reaches the goal and the nodes it added
+    are taken out again, of the tree, its children lists and its nearest-node grid."""
+    from garrt_planner.search.rrt_star import RRTStar, SearchParameters
+
+    area = channel_area(island=False)
+    own, goal = own_ship(1000.0, 300.0, 0.0, 12.0), (1000.0, 11900.0)
+    validator = MotionValidator(area, own, targets=[target(1000.0, 6000.0, 180.0, 10.0)])
+    search = RRTStar(validator, grounding_aware_objective(0.0, 1.0, None),
+                     InformedSampler(area.triangulation_sampler(), area), goal,
+                     SearchParameters(time_budget_s=None, max_iterations=300, seed=5))  # fmt: skip
+    assert search.adopt_guide(np.array([own.position, goal])) == 0
+    assert search.n == 1 and search.goal_index < 0 and search.children == [[]]
+    assert [i for cell in search.grid.cells.values() for i in cell] == [0]
+    result = search.run()  # the search goes on from the root alone
+    assert result.path is not None and validator.track_valid(result.path.curves)
 
 
 def _integral(points: np.ndarray, density: DensityGrid, w1: float, w2: float, spacing: float = 2.0) -> float:

@@ -106,6 +106,14 @@ PARAMETERS = [
         "triangulation (the paper's) or rejection (the baseline)",
         choices=tuple(SAMPLERS),
     ),
+    ParameterSpec("guide", PLANNER.guide, "sail the navigation mesh's cheapest path into the tree first"),
+    ParameterSpec(
+        "density_share",
+        PLANNER.density_share,
+        "share of the samples drawn in proportion to F (with w1 > 0 and a density), the rest uniform",
+        minimum=0.0,
+        maximum=1.0,
+    ),
     ParameterSpec(
         "cross_track_allowance_m",
         math.nan,
@@ -232,6 +240,8 @@ def planner_parameters(values: dict[str, Any]) -> PlannerParameters:
         search=search,
         colregs=colregs,
         sampler=values["sampler"],
+        guide=values["guide"],
+        density_share=values["density_share"],
         domain_margin_m=values["domain_margin_m"],
         cross_track_allowance_m=None if math.isnan(allowance) else allowance,
     )

@@ -19,6 +19,9 @@ class NodeGrid:
     def insert(self, index: int, x: float, y: float) -> None:
         self.cells.setdefault(self.key(x, y), []).append(index)
 
+    def remove(self, index: int, x: float, y: float) -> None:
+        self.cells[self.key(x, y)].remove(index)
+
     def ring(self, ix: int, iy: int, k: int) -> list[int]:
         """The nodes in the ring of cells k cells away from cell (ix, iy) (k = 0: the cell itself)."""
         out: list[int] = []

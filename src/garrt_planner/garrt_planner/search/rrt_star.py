@@ -393,9 +393,10 @@ class RRTStar:
         reaches (onto the guide's course there, or on any course) at no more than the guide's own
         cost plus GUIDE_COST_SLACK. Where no motion is valid (a bend too tight to turn, a target in
         the way) it backs up and tries the next-best motion of the node before, at most
-        GUIDE_BACKTRACKS times, keeping every node added. Returns the number of nodes added."""
+        GUIDE_BACKTRACKS times. A guide that does not reach the goal leaves the tree as it was: its
+        nodes would be a dead end that draws the samples' nearest nodes. Returns the nodes added."""
         via, along, courses, cost_along = self._via_points(np.asarray(guide, float))
-        last, added, backtracks = len(via) - 1, 0, 0
+        last, before, backtracks = len(via) - 1, self.n, 0
         stack: list[tuple[int, int, list | None]] = [(0, 0, None)]  # (node, via index, options left)
         while stack and (deadline is None or time.perf_counter() < deadline):
             node, at, options = stack[-1]
@@ -411,13 +412,22 @@ class RRTStar:
             at, motions, k, cost = options.pop(0)
             if at == last:
                 self._reach_goal(node, motions, k, cost)
-                added += 1
-                break
+                return self.n - before
             new = self._add(via[at], node, motions, k, cost)
             self.grid.insert(new, via[at][0], via[at][1])
-            added += 1
             stack.append((new, at, None))
-        return added
+        self._remove_from(before)
+        return 0
+
+    def _remove_from(self, first: int) -> None:
+        """Remove the nodes from index `first` on (all added after it, none of them the goal)."""
+        for i in range(first, self.n):
+            self.grid.remove(i, self.pos[i, 0], self.pos[i, 1])
+            parent = int(self.parent[i])
+            if parent < first:
+                self.children[parent].remove(i)
+        del self.children[first:]
+        self.n = first
 
     def _reach_goal(self, node: int, motions: Motions, k: int, cost: float) -> None:
         """The goal reached from a node by motion k: a new goal node, or the goal moved onto it if cheaper."""
