@@ -12,12 +12,18 @@ import shapely
 from shapely.geometry.base import BaseGeometry
 
 from garrt_enc.local_frame import LocalFrame
+from garrt_enc.navigation_mesh import NavigationMesh
 from garrt_enc.sampling import RejectionSampler, TriangulationSampler
+from garrt_enc.simplification import simplify_inside
 from garrt_enc.triangulation import triangulate
 
 # The own ship's draught every node of the suite assumes until told (enc_map_node, planner_node,
 # own_ship_node): nodes started with their defaults agree on it.
 DEFAULT_DRAUGHT_M = 9.5
+# The navigation mesh meshes the eroded water simplified inside itself by this much: the erosion's
+# round corners have many vertices, and the mesh's triangles then stay inside the eroded water.
+MESH_SIMPLIFY_M = 1.0
+MESHES_KEPT = 4  # navigation meshes kept per area (the oldest is dropped)
 
 
 @dataclass
@@ -33,6 +39,7 @@ class NavigableArea:
     source: str = ""
     under_keel: str = ""  # the under-keel terms it was made with (UnderKeelClearance.describe)
     _eroded: dict[float, BaseGeometry] = field(default_factory=dict, init=False, repr=False, compare=False)
+    _meshes: dict[tuple, NavigationMesh] = field(default_factory=dict, init=False, repr=False, compare=False)
 
     @classmethod
     def from_geometry(
@@ -75,6 +82,22 @@ class NavigableArea:
             shapely.prepare(eroded)
             self._eroded[distance_m] = eroded
         return self._eroded[distance_m]
+
+    def navigation_mesh(
+        self, distance_m: float, max_edge_m: float, window: tuple[float, float, float, float] | None = None
+    ) -> NavigationMesh:
+        """The navigation mesh of the water at least `distance_m` from unsafe water, within the window
+        (east_min, north_min, east_max, north_max) when one is given: every point of its triangles lies
+        in `eroded(distance_m)`. The last MESHES_KEPT meshes are kept."""
+        key = (distance_m, max_edge_m, window)
+        if key not in self._meshes:
+            water = self.eroded(distance_m)
+            if window is not None:
+                water = shapely.intersection(water, shapely.box(*window))
+            self._meshes[key] = NavigationMesh.of(simplify_inside(water, MESH_SIMPLIFY_M), max_edge_m)
+            while len(self._meshes) > MESHES_KEPT:
+                self._meshes.pop(next(iter(self._meshes)))
+        return self._meshes[key]
 
     def connected(self, a: tuple[float, float], b: tuple[float, float]) -> bool:
         """Whether points a and b (east, north) lie in one connected part of the navigable water:
