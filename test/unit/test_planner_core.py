@@ -243,8 +243,11 @@ def test_a_caller_deadline_ends_the_search_before_its_own_budget(area):
     import time
 
     search = _search(area, own_ship(), (1000.0, 11500.0), time_budget_s=30.0, max_iterations=None)
-    result = search.run(deadline=time.perf_counter() + 0.2)
-    assert 0.2 <= result.planning_time_s < 1.0  # far from the 30 s budget, whatever the machine's load
+    called = time.perf_counter()
+    result = search.run(deadline=called + 0.2)
+    ended = time.perf_counter()
+    # the search's clock starts within the call; it ends at the deadline, far from the 30 s budget
+    assert 0.2 <= ended - called and result.planning_time_s < 1.0
 
 
 def test_a_new_node_within_three_steps_of_the_goal_takes_a_direct_leg_to_it():

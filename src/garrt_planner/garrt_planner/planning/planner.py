@@ -309,75 +309,104 @@ def _plan(
     problem_error = validate(problem)
     if problem_error:
         return PlanResult(Status.INVALID_INPUT, problem_error)
-    objective = grounding_aware_objective(params.w1, params.w2, problem.density)
     assessments = problem.assessments
     if assessments is None:
         assessments = assess(problem.own_ship, problem.targets, params.colregs, problem.held_encounters)
     elif [a.target for a in assessments] != list(problem.targets):
         return PlanResult(Status.INVALID_INPUT, "the assessments given are not of the problem's targets")
+    objective = grounding_aware_objective(params.w1, params.w2, problem.density)
     result = PlanResult(Status.SUCCESS, "", assessments, density_used=objective.uses_density)
     validator, inside = _validator(problem, params, assessments)
     result.turning_radius_m, result.lateral_margin_m = (
         problem.own_ship.turning_radius,
         validator.lateral_margin_m,
     )
-    refusal = _refusal(problem, validator)
+    give_way = sorted((a for a in assessments if a.encounter in GIVE_WAY), key=lambda a: a.tcpa_s)
+    refusal = _refusal(problem, validator) or _inside_a_domain(result, problem, give_way, inside)
     if refusal:
         result.status, result.message = refusal
-        return result
-    give_way = sorted((a for a in assessments if a.encounter in GIVE_WAY), key=lambda a: a.tcpa_s)
-    at_risk = [a for a in assessments if a.at_risk]
-    # No search can start inside a domain, and standing on inside an at-risk target's is no answer.
-    blocking = [i for i in inside if give_way or problem.plan_without_risk or assessments[i].at_risk]
-    if blocking:
-        first = assessments[blocking[0]]
-        result.status, result.encounter, result.target_mmsi = (
-            Status.NO_PATH,
-            first.encounter,
-            first.target.mmsi,
-        )
-        result.message = f"own ship is already inside the comfort zone of target {first.target.mmsi}"
         return result
     why = ""
     if give_way:
         result.encounter, result.target_mmsi = give_way[0].encounter, give_way[0].target.mmsi
     else:
-        why = _no_give_way(result, problem, validator, objective, at_risk)
+        why = _no_give_way(result, problem, validator, objective, [a for a in assessments if a.at_risk])
         if result.track is not None:
             return result
-    reaction = reaction_straight(problem.own_ship)
-    if not validator.track_valid(reaction):
-        result.status = Status.NO_PATH
-        result.message = (f"a turn ordered now takes effect only {problem.own_ship.reaction_distance:.0f} m ahead: "
-                          "too late to keep clear of the targets' comfort zones and passing sides")  # fmt: skip
-        return result
-    search_sampler = _sampler(problem, params, validator, objective, sampler)
-    root = _root(reaction)
-    search = RRTStar(validator, objective, search_sampler, problem.goal, params.search, root)
-    guides = _guides(problem, validator, objective, root) if params.guide else []
-    whole_track_stop = _whole_track_stop(stop, path_cost(reaction, validator, objective))
-    search = search.run(search_deadline, guides, started_at, whole_track_stop)
-    result.search, result.iterations = search, search.iterations
-    result.first_solution_s, result.trace = search.first_solution_s, search.trace
-    if search.path is None:
-        result.status = Status.NO_PATH
-        result.message = (
-            f"no feasible path found in {search.iterations} iterations ({search.planning_time_s:.2f} s)"
-        )
-        return result
-    track = _shortened(search.path, reaction, validator, objective, params, shortening_deadline)
-    _with_track(result, problem, track, validator, objective)
-    result.tree_path = search.path.positions
+    search = _Search(problem, params, validator, objective, sampler, started_at, stop)
+    return search.into(result, search_deadline, shortening_deadline, _describe(give_way, why))
+
+
+def _inside_a_domain(result: PlanResult, problem: PlanningProblem, give_way: list[Assessment],
+                     inside: np.ndarray) -> tuple[Status, str] | None:  # fmt: skip
+    """NO_PATH when the own ship is inside a comfort zone it must not be in: no search can start
+    inside a domain, and standing on inside an at-risk target's is no answer."""
+    assessments = result.assessments
+    blocking = [i for i in inside if give_way or problem.plan_without_risk or assessments[i].at_risk]
+    if not blocking:
+        return None
+    first = assessments[blocking[0]]
+    result.encounter, result.target_mmsi = first.encounter, first.target.mmsi
+    return Status.NO_PATH, f"own ship is already inside the comfort zone of target {first.target.mmsi}"
+
+
+def _describe(give_way: list[Assessment], why: str) -> Callable[[PlanResult], str]:
+    """The message of a searched track: whom it gives way to, or why a route without risk was searched."""
     rules = ", ".join(f"{a.target.mmsi} {a.encounter.name}" for a in give_way) or "none"
-    track = (
-        f"{result.length_m:.0f} m, {len(result.waypoints)} waypoints, turns of {result.turning_radius_m:g} m"
-    )
-    result.message = (
-        f"path of {track}; give way to: {rules}"
-        if result.status == Status.SUCCESS
-        else f"{why}: planned route of {track}"
-    )
-    return result
+
+    def message(result: PlanResult) -> str:
+        track = (f"{result.length_m:.0f} m, {len(result.waypoints)} waypoints, "
+                 f"turns of {result.turning_radius_m:g} m")  # fmt: skip
+        return f"path of {track}; give way to: {rules}" if give_way else f"{why}: planned route of {track}"
+
+    return message
+
+
+@dataclass
+class _Search:
+    """The RRT* search of one problem, from the end of the reaction straight, and its track."""
+
+    problem: PlanningProblem
+    params: PlannerParameters
+    validator: MotionValidator
+    objective: Objective
+    sampler: Sampler | None
+    started_at: float
+    stop: Callable[[int, float], bool] | None
+
+    def into(self, result: PlanResult, search_deadline: float | None, shortening_deadline: float | None,
+             describe: Callable[[PlanResult], str]) -> PlanResult:  # fmt: skip
+        """Search, and fill `result` with the track and describe(result), or say why there is none."""
+        problem, validator, objective = self.problem, self.validator, self.objective
+        reaction = reaction_straight(problem.own_ship)
+        if not validator.track_valid(reaction):
+            result.status = Status.NO_PATH
+            result.message = (f"a turn ordered now takes effect only {problem.own_ship.reaction_distance:.0f} m "
+                              "ahead: too late to keep clear of the targets' comfort zones and passing sides")  # fmt: skip
+            return result
+        search = self._run(reaction, search_deadline)
+        result.search, result.iterations = search, search.iterations
+        result.first_solution_s, result.trace = search.first_solution_s, search.trace
+        if search.path is None:
+            result.status = Status.NO_PATH
+            result.message = (
+                f"no feasible path found in {search.iterations} iterations ({search.planning_time_s:.2f} s)"
+            )
+            return result
+        track = _shortened(search.path, reaction, validator, objective, self.params, shortening_deadline)
+        _with_track(result, problem, track, validator, objective)
+        result.tree_path = search.path.positions
+        result.message = describe(result)
+        return result
+
+    def _run(self, reaction: Curves, deadline: float | None) -> SearchResult:
+        problem, params, validator, objective = self.problem, self.params, self.validator, self.objective
+        root = _root(reaction)
+        search_sampler = _sampler(problem, params, validator, objective, self.sampler)
+        search = RRTStar(validator, objective, search_sampler, problem.goal, params.search, root)
+        guides = _guides(problem, validator, objective, root) if params.guide else []
+        whole_track_stop = _whole_track_stop(self.stop, path_cost(reaction, validator, objective))
+        return search.run(deadline, guides, self.started_at, whole_track_stop)
 
 
 def _whole_track_stop(stop: Callable[[int, float], bool] | None,
