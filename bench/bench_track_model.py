@@ -62,7 +62,9 @@ def problem_and_params(iterations: int):
                                   problem.own_ship.draught, 0)  # fmt: skip
     params = planner_parameters(scenario)
     search = dataclasses.replace(params.search, time_budget_s=None, max_iterations=iterations)
-    return problem, dataclasses.replace(params, search=search)
+    # The search's rate alone: a guide is made before the search but counted in its planning time
+    # (bench_live_budget.py measures what the guides bring).
+    return problem, dataclasses.replace(params, search=search, guide=False)
 
 
 def one_run(problem, params, turning_radius: float) -> dict:
