@@ -9,7 +9,6 @@ before anything is drawn: a mismatch fails the figure.
 from __future__ import annotations
 
 import json
-import math
 from pathlib import Path
 
 import matplotlib
@@ -26,6 +25,7 @@ from garrt_ais_sim.ais_readers import read_ais  # noqa: E402
 from garrt_enc.chart_plot import draw_depth_areas, draw_land, format_axes_km  # noqa: E402
 from garrt_enc.chart_reader import S57_OPEN_OPTIONS, read_charts  # noqa: E402
 from garrt_enc.local_frame import LocalFrame  # noqa: E402
+from garrt_enc.under_keel import UnderKeelClearance  # noqa: E402
 from garrt_planner.density.build import DensityParams, build_density_grid, filter_records  # noqa: E402
 from garrt_planner.density.plot import DENSITY_CMAP, F_SHOWN_FROM  # noqa: E402
 
@@ -75,8 +75,8 @@ def plot_real_beside_generated(path: Path, chart, grid, frame: LocalFrame, real,
               min(north_min, real_north.min()) - 500.0, max(north_max, real_north.max()) + 500.0)  # fmt: skip
     fig, (left, right) = plt.subplots(1, 2, figsize=(9.6, 6.6), layout="constrained", sharey=True)
     for ax in (left, right):
-        draw_depth_areas(ax, chart, frame, min_drval1_m=grid.min_draught_m if ax is left else -math.inf,
-                         region=region)  # fmt: skip
+        deep_enough = UnderKeelClearance(grid.min_draught_m, 0.0, survey_uncertainty=False)  # as charted
+        draw_depth_areas(ax, chart, frame, under_keel=deep_enough if ax is left else None, region=region)
         draw_land(ax, chart, frame, region=region)
         format_axes_km(ax)
         ax.set_xlim(*limits[:2])

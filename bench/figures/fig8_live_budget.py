@@ -85,7 +85,8 @@ def plot(result: dict, path: Path) -> Path:
     for ax in axes[:, 0]:
         ax.set_ylabel("cost / reference [-]")
     fig.suptitle(
-        "w1 = 1, w2 = 1: plan cost against the converged reference (10 seeds; shaded: within 2 %)",
+        f"w1 = 1, w2 = 1: plan cost against the converged reference ({len(result['seeds'])} seeds; "
+        "shaded: within 2 %; 'no path' drawn at the top)",
         fontsize=10,
     )
     fig.savefig(path, dpi=100)
