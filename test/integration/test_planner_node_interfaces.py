@@ -112,6 +112,22 @@ def _send(probe, client: ActionClient, goal, feedback: list):
     return handle
 
 
+def _send_once_searching(probe, client: ActionClient, goal, feedback: list, timeout_s: float = 30.0):
+    """The goal's handle once its search runs; sent again while the node answers NO_CHART (its area
+    may arrive later than the probe's on a loaded machine)."""
+    deadline = time.monotonic() + timeout_s
+    while True:
+        handle = _send(probe, client, goal, feedback)
+        result = handle.get_result_async()
+        probe.spin_until(lambda result=result: result.done() or any(f.iterations > 0 for f in feedback),
+                         max(deadline - time.monotonic(), 1.0), "the search to be running")  # fmt: skip
+        if not result.done():
+            return handle
+        plan = result.result().result.plan
+        assert plan.status == WaypointSequence.NO_CHART and time.monotonic() < deadline, plan.message
+        time.sleep(0.5)
+
+
 def test_the_what_if_action_reports_progress_and_returns_the_plan(launch, probe):
     from action_msgs.msg import GoalStatus
 
@@ -144,8 +160,7 @@ def test_a_cancelled_what_if_ends_at_once(launch, probe):
     traffic = Traffic(probe, scenario, area)
     client, feedback = _action_client(probe), []
     goal = _goal(traffic, scenario, area)
-    handle = _send(probe, client, goal, feedback)
-    probe.spin_until(lambda: any(f.iterations > 0 for f in feedback), 30.0, "the search to be running")
+    handle = _send_once_searching(probe, client, goal, feedback)
     if not any(f.iterations > 0 and f.elapsed < 0.5 * budget_s for f in feedback):
         pytest.fail("the what-if was not under way early enough to show the cancel")
     cancelled_at = time.monotonic()
