@@ -75,7 +75,7 @@ def plot_real_beside_generated(path: Path, chart, grid, frame: LocalFrame, real,
               min(north_min, real_north.min()) - 500.0, max(north_max, real_north.max()) + 500.0)  # fmt: skip
     fig, (left, right) = plt.subplots(1, 2, figsize=(9.6, 6.6), layout="constrained", sharey=True)
     for ax in (left, right):
-        deep_enough = UnderKeelClearance(grid.min_draught_m, 0.0, survey_uncertainty=False)  # as charted
+        deep_enough = UnderKeelClearance.charted_only(grid.min_draught_m)
         draw_depth_areas(ax, chart, frame, under_keel=deep_enough if ax is left else None, region=region)
         draw_land(ax, chart, frame, region=region)
         format_axes_km(ax)

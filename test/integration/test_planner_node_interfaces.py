@@ -205,6 +205,8 @@ def test_ais_from_a_best_effort_publisher_and_a_volatile_route_are_heard(launch,
     a, b = route_xy[0], route_xy[-1]
 
     def on_route(plan: WaypointSequence) -> bool:
+        if not success(plan):  # a status-only plan (no chart yet, say) has no waypoints
+            return False
         goal = np.array([plan.waypoints[-1].east, plan.waypoints[-1].north])
         along, off = b - a, goal - a
         return success(plan) and abs(along[0] * off[1] - along[1] * off[0]) / np.linalg.norm(along) < 1.0

@@ -194,3 +194,21 @@ def test_no_guide_from_outside_the_mesh_and_the_mesh_keeps_to_its_window():
     assert cheapest_guide(mesh, start, outside, objective) is None
     assert shortest_guide(mesh, start, np.array([20.0, 3000.0]), objective) is None  # inside the margin
     assert cheapest_guide(mesh, start, np.array([1500.0, 6500.0]), objective) is not None
+
+
+@pytest.mark.parametrize(("w1", "w2"), [(1.0, 0.0), (1.0, 1.0), (0.0, 1.0)])
+def test_a_curve_that_does_not_exist_is_bounded_infinitely_whatever_the_weights(w1, w2):
+    """The informed pruning skips motions on their lower bound: a missing curve (an infinite
+    straight, the point inside the turning circles) must never look cheap, with or without w2."""
+    from garrt_planner.search.motion_validator import Motions
+    from garrt_planner.search.steering import Curves
+
+    area = channel_area(width=3000.0, island=False)
+    rows = np.array([[1.0, 0.0, math.inf, 1.0, 0.0], [1.0, 0.5, 800.0, 1.0, 0.0]])
+    curves = Curves(np.array([[1500.0, 3000.0]] * 2), np.zeros(2), rows, 500.0)
+    low, high = grounding_aware_objective(w1, w2, lane_density(area, 1500.0)).motion_bounds(
+        Motions(curves, 1.0)
+    )
+    assert low[0] == high[0] == math.inf
+    straight_line_length = 0.5 * 500.0 + 800.0  # a 0.5 rad turn of radius 500 m, then 800 m
+    assert 0.0 <= low[1] <= high[1] <= (w1 + w2) * straight_line_length + 1e-9

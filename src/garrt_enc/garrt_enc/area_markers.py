@@ -39,7 +39,7 @@ def area_markers(area: NavigableArea, stamp, frame_id: str = MAP_FRAME_ID) -> Ma
     boundary.points = _points(np.vstack(edges) if edges else np.zeros((0, 2)))
     terms = Marker(ns="navigable_area", id=2, type=Marker.TEXT_VIEW_FACING, action=Marker.ADD, color=TEXT)
     terms.scale.z = TEXT_HEIGHT_M
-    terms.text = area.under_keel or f"charted depth >= {area.draught_m + area.clearance_m:g} m"
+    terms.text = area.depth_rule
     east_min, _, _, north_max = area.geometry.bounds if not area.geometry.is_empty else (0.0, 0.0, 0.0, 0.0)
     for marker in (surface, boundary, terms):
         marker.header.frame_id = frame_id

@@ -202,7 +202,7 @@ def plot_chart_stages(
     draw_navigable_area(axes[2], area)
     draw_triangulation(axes[2], area)
     axes[2].set_title(f"(c) triangulated navigable area, {len(area.triangles):,} triangles")
-    fig.suptitle(area.under_keel or f"charted depth >= {area.draught_m + area.clearance_m:g} m", fontsize=10)
+    fig.suptitle(area.depth_rule, fontsize=10)
 
     for ax in axes:
         format_axes_km(ax)

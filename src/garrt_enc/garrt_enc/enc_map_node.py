@@ -20,7 +20,7 @@ from rclpy.parameter import Parameter
 from std_msgs.msg import Float64
 from visualization_msgs.msg import MarkerArray
 
-from garrt_enc.area_builder import build_navigable_area
+from garrt_enc.area_builder import DEFAULT_HAZARD_BUFFER_M, build_navigable_area
 from garrt_enc.area_markers import area_markers
 from garrt_enc.area_message import to_message
 from garrt_enc.chart_reader import read_charts
@@ -75,7 +75,7 @@ PARAMETERS = [
     ),
     ParameterSpec(
         "hazard_buffer_m",
-        20.0,
+        DEFAULT_HAZARD_BUFFER_M,
         "clearance kept around wrecks, rocks and obstructions, m",
         minimum=0.0,
         maximum=5000.0,
@@ -147,6 +147,7 @@ class EncMapNode(ManagedNode):
         if math.isfinite(values["origin_lat"]) and math.isfinite(values["origin_lon"]):
             origin = (values["origin_lat"], values["origin_lon"])
         level = values["water_level_m"] if self._measured_level_m is None else self._measured_level_m
+        self._water_level.applied_m = None  # until the area is built: a failed build takes the next level
         area, stats = build_navigable_area(
             self._chart,
             under_keel_from_values(values, water_level_m=level),

@@ -63,6 +63,11 @@ class NavigableArea:
     def area_m2(self) -> float:
         return float(self.geometry.area)
 
+    @property
+    def depth_rule(self) -> str:
+        """The depth rule the water was made by: its under-keel terms, else draught + clearance."""
+        return self.under_keel or f"charted depth >= {self.draught_m + self.clearance_m:g} m"
+
     def contains(self, east: np.ndarray | float, north: np.ndarray | float) -> np.ndarray:
         """True where a point lies in navigable water (boundary included)."""
         return shapely.intersects_xy(self.geometry, east, north)

@@ -213,7 +213,7 @@ def lifecycle_manager(nodes: list[NodeLaunch]) -> NodeLaunch:
 
 def _duration_s(scenario: Scenario, frame: LocalFrame, duration_s: float | None) -> float:
     if duration_s is None:
-        speed = scenario.own_ship.speed_kn * 1852.0 / 3600.0
+        speed = scenario.own_ship.speed_kn * KNOT_M_S
         duration_s = (
             DURATION_MARGIN * route_length_m(route_latlon(scenario), frame) / speed + DURATION_ALLOWANCE_S
         )

@@ -27,7 +27,7 @@ F_SHOWN_FROM = 0.01  # F below this is left transparent so the chart shows throu
 
 def _chart_layers(ax: plt.Axes, chart, frame: LocalFrame, region, min_depth_m: float | None) -> None:
     """The chart's depth areas (those at least min_depth_m deep as charted, when given) and land."""
-    charted = None if min_depth_m is None else UnderKeelClearance(min_depth_m, 0.0, survey_uncertainty=False)
+    charted = None if min_depth_m is None else UnderKeelClearance.charted_only(min_depth_m)
     draw_depth_areas(ax, chart, frame, under_keel=charted, region=region)
     draw_land(ax, chart, frame, region=region)
 

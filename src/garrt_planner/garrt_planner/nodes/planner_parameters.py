@@ -13,7 +13,9 @@ from typing import Any
 
 from rclpy.parameter import Parameter
 
+from garrt_enc.navigable_area import DEFAULT_DRAUGHT_M
 from garrt_enc.ros_parameters import ParameterSpec
+from garrt_enc.under_keel import UNDER_KEEL_TERMS
 from garrt_planner.encounter.colregs import ColregsParameters
 from garrt_planner.encounter.target_tracks import DEFAULT_TIMEOUT_S
 from garrt_planner.planning.planner import SAMPLERS, PlannerParameters
@@ -46,10 +48,9 @@ PARAMETERS = [
     ParameterSpec("own_length_m", 180.0, "own ship length overall, m", minimum=1.0, maximum=500.0),
     ParameterSpec(
         "own_draught_m",
-        9.5,
+        DEFAULT_DRAUGHT_M,
         "own ship draught, m (selects the density grid class)",
-        minimum=0.0,
-        maximum=30.0,
+        *UNDER_KEEL_TERMS["draught_m"][1:],
     ),
     ParameterSpec(
         "own_turning_radius_m", 500.0, "own ship minimum turning radius, m", minimum=0.0, maximum=20000.0

@@ -62,7 +62,7 @@ def plot_plan(
     height = float(np.clip(width * (y1 - y0) / (x1 - x0), 0.25 * width, 1.4 * width)) + band
     fig, ax = plt.subplots(figsize=(width, height), layout="constrained")
     area = problem.area  # its under-keel terms, or the plain depth rule of an area made without them
-    rule = area.under_keel or f"depth >= {area.draught_m + area.clearance_m:g} m"
+    rule = area.depth_rule
     ax.add_patch(PathPatch(polygon_path(area.geometry), facecolor=WATER_COLOUR, edgecolor="#2171b5",
                            lw=0.5, label=f"navigable, {rule}"))  # fmt: skip
     density = problem.density

@@ -37,8 +37,8 @@ class Term(Protocol):
     def motion_costs(self, motions: Motions) -> np.ndarray: ...
 
     def motion_bounds(self, motions: Motions) -> tuple[np.ndarray, np.ndarray]:
-        """Lower and upper bounds of motion_costs, cheaper than the costs (infinite for a motion whose
-        curve does not exist)."""
+        """Lower and upper bounds of motion_costs, cheaper than the costs (for motions whose curve
+        exists: Objective makes the others infinite)."""
         ...
 
     @property
@@ -82,8 +82,7 @@ class DensityTerm:
         )
 
     def motion_bounds(self, motions: Motions) -> tuple[np.ndarray, np.ndarray]:
-        high = self.weight * motions.length  # 0 <= 1 - F <= 1; a motion that does not exist costs infinitely
-        return np.where(np.isfinite(high), 0.0, np.inf), high
+        return np.zeros(len(motions.length)), self.weight * motions.length  # 0 <= 1 - F <= 1
 
     @property
     def bound_rate(self) -> float:
@@ -103,12 +102,14 @@ class Objective:
         return cost
 
     def motion_bounds(self, motions: Motions) -> tuple[np.ndarray, np.ndarray]:
-        """Lower and upper bounds of motion_costs, cheaper than the costs."""
+        """Lower and upper bounds of motion_costs, cheaper than the costs; infinite for a motion whose
+        curve does not exist (whatever the weights)."""
         low, high = self.terms[0].motion_bounds(motions)
         for term in self.terms[1:]:
             lo, hi = term.motion_bounds(motions)
             low, high = low + lo, high + hi
-        return low, high
+        missing = ~np.isfinite(motions.length)
+        return np.where(missing, np.inf, low), np.where(missing, np.inf, high)
 
     @property
     def bound_rate(self) -> float:
