@@ -8,10 +8,11 @@ from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPo
 LATCHED = QoSProfile(
     depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL
 )
+MAX_DRAUGHT_CLASSES = 16  # density grids one density_node serves
 # One latched message per draught class of density grid.
 LATCHED_GRIDS = QoSProfile(
     history=HistoryPolicy.KEEP_LAST,
-    depth=16,
+    depth=MAX_DRAUGHT_CLASSES,
     reliability=ReliabilityPolicy.RELIABLE,
     durability=DurabilityPolicy.TRANSIENT_LOCAL,
 )

@@ -26,7 +26,7 @@ from garrt_ais_sim.ais_records import KNOT_M_S
 from garrt_enc.local_frame import MAP_FRAME_ID
 from garrt_enc.ros_lifecycle import ManagedNode
 from garrt_enc.ros_parameters import ParameterSpec
-from garrt_enc.ros_qos import LATCHED, LATCHED_GRIDS
+from garrt_enc.ros_qos import LATCHED, LATCHED_GRIDS, MAX_DRAUGHT_CLASSES
 from garrt_enc.ros_runtime import run_node
 from garrt_msgs.msg import DensityGrid as DensityGridMsg
 from garrt_msgs.srv import GetDensityGrid
@@ -36,7 +36,6 @@ from garrt_planner.density.params import SOG_MAX_KN, SOG_MIN_KN, DensityParams
 from garrt_planner.density.stream import cached_density_grid
 from garrt_planner.nodes.density_message import MAX_RESOLUTION_M, MIN_RESOLUTION_M, to_costmap, to_message
 
-MAX_CLASSES = 16
 MAX_SOG_KN = 102.2  # the largest speed an AIS position report can carry
 CORE_DEFAULTS = DensityParams(bbox_deg=(-1.0, -1.0, 1.0, 1.0))  # for its defaults only
 
@@ -83,7 +82,7 @@ PARAMETERS = [
         minimum=0.0,
         maximum=30.0,
         array_type=Parameter.Type.DOUBLE_ARRAY,
-        sizes=tuple(range(1, MAX_CLASSES + 1)),
+        sizes=tuple(range(1, MAX_DRAUGHT_CLASSES + 1)),
     ),
     ParameterSpec(
         "bandwidth_m",
