@@ -4,7 +4,7 @@ rclpy's own SIGTERM handling can leave a MultiThreadedExecutor mid-wait ("failed
 set"), and its SIGINT handler may run on any thread: it shuts the context down and only then lets the
 main thread raise KeyboardInterrupt, which can land in the clean-up and kill the process by SIGINT.
 So both signals raise KeyboardInterrupt in the main thread (Python's handlers always run there), the
-node spins in short `spin_once` steps, and after the first signal further ones are ignored
+node spins in short `spin_once` steps, and once the clean-up starts further signals are ignored
 (launch still escalates to SIGKILL).
 """
 
@@ -24,9 +24,6 @@ STOP_SIGNALS = (signal.SIGINT, signal.SIGTERM)
 
 
 def _raise_keyboard_interrupt(signum, frame) -> None:
-    # The first stop signal stops the process: later ones could land while the interrupt still
-    # unwinds through rclpy's code, before any clean-up of ours has begun.
-    ignore_stop_signals()
     raise KeyboardInterrupt
 
 
@@ -37,7 +34,7 @@ def raise_on_stop_signals() -> dict:
 
 
 def ignore_stop_signals() -> None:
-    """After the first stop signal and in the clean-up: a second signal cannot cut it short."""
+    """Called first in the clean-up, so that a late or second signal cannot cut it short."""
     for sig in STOP_SIGNALS:
         signal.signal(sig, signal.SIG_IGN)
 

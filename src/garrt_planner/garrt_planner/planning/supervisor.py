@@ -35,7 +35,6 @@ from garrt_planner.encounter.kinematics import OwnShip, Vessel
 from garrt_planner.planning.planner import PlannerParameters, PlanningProblem, PlanResult, Status
 from garrt_planner.planning.replan_policy import ReplanParameters, ReplanPolicy, remaining_path_clear
 from garrt_planner.planning.route_goal import goal_on_route
-from garrt_planner.search.motion_validator import MotionValidator
 
 
 @dataclass(frozen=True)
@@ -156,7 +155,7 @@ class Supervisor:
             self._policy.forget()
             self._failed_attempts = 0
         self._situation = situation
-        goal = _goal(area, picture.route, own, ahead, self.planner.cross_track_allowance_m)
+        goal = _goal(area, picture.route, own, ahead)
         if goal is None:
             return self._report(
                 Status.GOAL_NOT_NAVIGABLE,
@@ -257,11 +256,9 @@ class Supervisor:
         self.replan_now()
 
 
-def _goal(area: NavigableArea, route: np.ndarray | None, own: OwnShip, ahead_m: float,
-          cross_track_allowance_m: float | None) -> np.ndarray | None:  # fmt: skip
-    if route is not None:  # a goal the planner would take: in the water left at the track's margin
-        clear = MotionValidator(area, own, cross_track_allowance_m=cross_track_allowance_m).point_clear
-        return goal_on_route(route, own.position, ahead_m, clear)
+def _goal(area: NavigableArea, route: np.ndarray | None, own: OwnShip, ahead_m: float) -> np.ndarray | None:
+    if route is not None:
+        return goal_on_route(route, own.position, ahead_m, lambda e, n: bool(area.contains(e, n)))
     if not math.isfinite(ahead_m):
         return None
     return own.position + ahead_m * np.array([math.sin(own.course), math.cos(own.course)])
