@@ -365,11 +365,14 @@ class RRTStar:
 
     def _guide_options(self, node: int, at: int, via: np.ndarray, along: np.ndarray, courses: np.ndarray,
                        cost_along: np.ndarray) -> list[tuple[int, Motions, int, float]]:  # fmt: skip
-        """The valid motions from a node at via point `at` to the via points within reach, best first:
+        """The valid motions from a node at via point `at` to the via points within reach and to the
+        goal, best first:
         those within the slack of the guide's cost, farthest first, then the others by their excess
         over it; each as (via index, motions, the motion's index in them, its cost)."""
         reach = int(np.searchsorted(along, along[at] + GUIDE_REACH_STEPS * self.params.step_m, side="right"))
         ahead = np.arange(at + 1, min(max(reach, at + 2), len(via)))
+        if ahead[-1] != len(via) - 1:  # the goal from anywhere: a bend near it may be too tight to follow
+            ahead = np.append(ahead, len(via) - 1)
         k = len(ahead)
         start, course = _rows(self.pos[node], k), np.full(k, self.course[node])
         onto = self.motion.to_states(start, course, via[ahead], courses[ahead]).curves
