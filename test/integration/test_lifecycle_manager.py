@@ -14,6 +14,10 @@ from ros_harness import LATCHED, lifecycle_state, wait_for_status
 pytestmark = pytest.mark.integration
 
 
+def _manager_active(probe) -> bool:
+    return probe.call(Trigger, "/lifecycle_manager/is_active", Trigger.Request()).success
+
+
 def test_autostart_then_reset_and_startup_again(launch, probe):
     launch("garrt_enc", "enc_map_node", parameters={"synthetic": True}, activate=False)
     launch(
@@ -21,12 +25,13 @@ def test_autostart_then_reset_and_startup_again(launch, probe):
     )
     area = probe.wait_for_message(NavigableArea, "navigable_area", qos=LATCHED, timeout_s=60)
     assert area.area > 0 and lifecycle_state(probe, "enc_map_node") == "active"
-    assert probe.call(Trigger, "/lifecycle_manager/is_active", Trigger.Request()).success
+    # the node publishes as it activates; the manager says active once the bring-up has returned
+    probe.spin_until(lambda: _manager_active(probe), 30.0, "the manager to report its nodes active")
 
     reset = probe.call(ManageLifecycleNodes, "/lifecycle_manager/manage_nodes",
                        ManageLifecycleNodes.Request(command=ManageLifecycleNodes.Request.RESET), timeout_s=60)  # fmt: skip
     assert reset.success and lifecycle_state(probe, "enc_map_node") == "unconfigured"
-    assert not probe.call(Trigger, "/lifecycle_manager/is_active", Trigger.Request()).success
+    assert not _manager_active(probe)
     startup = probe.call(ManageLifecycleNodes, "/lifecycle_manager/manage_nodes",
                          ManageLifecycleNodes.Request(command=ManageLifecycleNodes.Request.STARTUP), timeout_s=60)  # fmt: skip
     assert startup.success and lifecycle_state(probe, "enc_map_node") == "active"

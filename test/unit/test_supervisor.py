@@ -259,3 +259,30 @@ def test_the_stop_hook_ends_the_search_and_changes_nothing_while_it_says_go_on()
     assert reported and whole.cost <= reported[-1] + 1e-6
     stopped = plan(job.problem, job.params, stop=lambda iterations, best: iterations >= 120)
     assert stopped.iterations == 120
+
+
+def test_the_goal_on_the_route_keeps_the_tracks_margin_from_the_shore():
+    """A route that hugs the shore closer than the track's margin (half the beam plus the
+    cross-track allowance): the goal is put where the planner can take it, further along."""
+    hugging = np.array(
+        [[1000.0, 0.0], [1000.0, 1000.0], [1995.0, 2000.0], [1995.0, 11000.0], [1000.0, 11900.0]]
+    )
+    job = supervisor().step(Picture(OWN, 0.0, [HEAD_ON], AREA, hugging, {}), clock_s=0.0)
+    assert isinstance(job, PlanJob)
+    east, north = job.problem.goal
+    # the channel's east shore is at 2000 m; the margin is at least half the beam
+    assert east < 2000.0 - 0.5 * OWN.beam and north > 11000.0, job.problem.goal
+    assert plan(job.problem, job.params).status == Status.SUCCESS
+
+
+@pytest.mark.parametrize(
+    "field, value", [("beam_m", math.inf), ("beam_m", math.nan), ("length", -3.0), ("length", 1e200)]
+)
+def test_an_own_ship_that_cannot_be_planned_from_gets_its_goal_and_the_planners_refusal(field, value):
+    """The goal's margin comes from the own ship; one with a broken beam or length (or one so long
+    that its margin overflows) has none, and the plan the supervisor starts is refused as invalid
+    input, not raised out of the assessment."""
+    own = dataclasses.replace(OWN, **{field: value})
+    job = supervisor().step(Picture(own, 0.0, [HEAD_ON], AREA, ROUTE, {}), clock_s=0.0)
+    assert isinstance(job, PlanJob)
+    assert plan(job.problem, job.params).status == Status.INVALID_INPUT

@@ -35,7 +35,7 @@ from garrt_planner.planning.track import fillet_track
 from garrt_planner.planning.waypoints import Waypoint, make_waypoints
 from garrt_planner.search.cache import IdentityCache
 from garrt_planner.search.guide import MESH_EDGE_M, guide, shortest_guide, window
-from garrt_planner.search.motion_validator import MotionValidator
+from garrt_planner.search.motion_validator import MotionValidator, default_cross_track_allowance
 from garrt_planner.search.objective import DensityField, Objective, grounding_aware_objective
 from garrt_planner.search.rrt_star import Root, RRTStar, SearchParameters, SearchResult, TreePath
 from garrt_planner.search.samplers import DensitySampler, InformedSampler
@@ -145,9 +145,8 @@ def _finite(*values: float) -> bool:
     return all(math.isfinite(v) for v in values)
 
 
-def validate(problem: PlanningProblem) -> str | None:
-    """Why the problem cannot be planned as given (NaN, negative speed, ...), or None."""
-    own = problem.own_ship
+def own_ship_error(own: OwnShip) -> str | None:
+    """Why the own ship's state cannot be planned from (NaN, negative speed, ...), or None."""
     if not _finite(own.east, own.north, own.course, own.speed, own.length, own.turning_radius, own.beam):
         return "own ship state has a NaN or infinite field"
     if own.speed <= 0.0 or own.length <= 0.0 or own.turning_radius < 0.0 or own.beam <= 0.0:
@@ -155,6 +154,16 @@ def validate(problem: PlanningProblem) -> str | None:
             "own ship needs speed > 0, length > 0, beam > 0, turning radius >= 0 "
             f"(got {own.speed}, {own.length}, {own.beam}, {own.turning_radius})"
         )
+    if not math.isfinite(0.5 * own.beam + default_cross_track_allowance(own)):
+        return "own ship's length, beam and turning radius give no finite margin for its track"
+    return None
+
+
+def validate(problem: PlanningProblem) -> str | None:
+    """Why the problem cannot be planned as given (NaN, negative speed, ...), or None."""
+    own_error = own_ship_error(problem.own_ship)
+    if own_error:
+        return own_error
     if not _finite(*problem.goal):
         return "goal has a NaN or infinite coordinate"
     for t in problem.targets:

@@ -21,7 +21,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -32,9 +32,16 @@ from garrt_planner.density.experience import ExperienceClass, experience_class
 from garrt_planner.density.grid import DensityGrid
 from garrt_planner.encounter.colregs import GIVE_WAY, Assessment, Encounter, assess, held_encounters
 from garrt_planner.encounter.kinematics import OwnShip, Vessel
-from garrt_planner.planning.planner import PlannerParameters, PlanningProblem, PlanResult, Status
+from garrt_planner.planning.planner import (
+    PlannerParameters,
+    PlanningProblem,
+    PlanResult,
+    Status,
+    own_ship_error,
+)
 from garrt_planner.planning.replan_policy import ReplanParameters, ReplanPolicy, remaining_path_clear
 from garrt_planner.planning.route_goal import goal_on_route
+from garrt_planner.search.motion_validator import MotionValidator
 
 
 @dataclass(frozen=True)
@@ -155,7 +162,7 @@ class Supervisor:
             self._policy.forget()
             self._failed_attempts = 0
         self._situation = situation
-        goal = _goal(area, picture.route, own, ahead)
+        goal = _goal(area, picture.route, own, ahead, self.planner.cross_track_allowance_m)
         if goal is None:
             return self._report(
                 Status.GOAL_NOT_NAVIGABLE,
@@ -256,9 +263,10 @@ class Supervisor:
         self.replan_now()
 
 
-def _goal(area: NavigableArea, route: np.ndarray | None, own: OwnShip, ahead_m: float) -> np.ndarray | None:
+def _goal(area: NavigableArea, route: np.ndarray | None, own: OwnShip, ahead_m: float,
+          cross_track_allowance_m: float | None) -> np.ndarray | None:  # fmt: skip
     if route is not None:
-        return goal_on_route(route, own.position, ahead_m, lambda e, n: bool(area.contains(e, n)))
+        return goal_on_route(route, own.position, ahead_m, _goal_clear(area, own, cross_track_allowance_m))
     if not math.isfinite(ahead_m):
         return None
     return own.position + ahead_m * np.array([math.sin(own.course), math.cos(own.course)])
@@ -281,3 +289,12 @@ def independent_copy(area: NavigableArea) -> NavigableArea:
     """The area with geometry of its own. Shapely's prepared geometry is not thread-safe: planning on
     two threads at once needs one copy per thread, as preparing is a lazy cache inside GEOS."""
     return dataclasses.replace(area, geometry=shapely.from_wkb(shapely.to_wkb(area.geometry)))
+
+
+def _goal_clear(area: NavigableArea, own: OwnShip,
+                cross_track_allowance_m: float | None) -> Callable[[float, float], bool]:  # fmt: skip
+    """Where a goal may lie: where the planner takes one, in the water left at the track's margin. An own
+    ship that cannot be planned from has no margin; the plain area stands in and the planner refuses it."""
+    if own_ship_error(own) is not None:
+        return lambda east, north: bool(area.contains(east, north))
+    return MotionValidator(area, own, cross_track_allowance_m=cross_track_allowance_m).point_clear
