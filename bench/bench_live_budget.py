@@ -49,6 +49,7 @@ from reference_lattice import segment_costs as reference_costs  # noqa: E402
 
 from garrt_enc.area_builder import build_navigable_area  # noqa: E402
 from garrt_enc.chart_reader import read_charts  # noqa: E402
+from garrt_enc.under_keel import UnderKeelClearance  # noqa: E402
 from garrt_planner.encounter.kinematics import OwnShip  # noqa: E402
 from garrt_planner.planning.planner import (  # noqa: E402
     PlannerParameters,
@@ -354,7 +355,8 @@ def channel_queries(count: int, seed: int = 1) -> dict:
     """Random queries in the chart's channels: NO_PATH at QUERY_BUDGET_S of each planner among the
     queries shown solvable (a path found by either planner at QUERY_BUDGET_S or SOLVABLE_BUDGET_S)."""
     chart = read_charts([figure_inputs.CELL])
-    areas = [build_navigable_area(chart, d, 0.5, box, simplify_m=10.0)[0] for d, box in QUERY_WATERS]
+    areas = [build_navigable_area(chart, UnderKeelClearance.charted_only(d, 0.5), box, simplify_m=10.0)[0]
+             for d, box in QUERY_WATERS]  # fmt: skip
     rng = np.random.default_rng(seed)
     base = PlannerParameters(w1=0.0)
     chosen = {name: planners(base)[name] for name in ("before", "after")}

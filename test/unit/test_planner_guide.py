@@ -62,6 +62,22 @@ def test_a_guide_sailed_into_the_tree_is_a_track_the_ship_can_sail_in_a_winding_
     assert unguided.status == Status.NO_PATH
 
 
+def test_water_that_winds_out_of_the_guide_window_is_found_in_the_whole_area():
+    """Two channels 3 km apart, joined only 19 km north: the window around start and goal (3 km
+    around them) holds no water between them, so only the whole area's mesh gives the guide. With one
+    iteration only a guide can give a path, and the verifier finds its swept track in the water."""
+    channels = [
+        shapely.box(0, 0, 400, 20000),
+        shapely.box(3000, 0, 3400, 20000),
+        shapely.box(0, 19600, 3400, 20000),
+    ]
+    area = NavigableArea.from_geometry(shapely.union_all(channels), FRAME, draught_m=9.0)
+    prob = problem(area, _ship(200.0, 1000.0, 0.0), (3200.0, 1000.0))
+    result = plan(prob, params(iterations=1, w1=0.0))
+    assert result.status == Status.NO_RISK and result.length_m > 2 * 18000.0, result.message
+    assert_verified(prob, result)
+
+
 def test_every_motion_of_an_adopted_guide_is_valid_and_its_costs_are_the_objective_s():
     from garrt_planner.search.rrt_star import RRTStar, SearchParameters
 

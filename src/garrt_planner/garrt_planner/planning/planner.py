@@ -278,14 +278,27 @@ def _validator(problem: PlanningProblem, params: PlannerParameters, assessments:
 
 def _guides(problem: PlanningProblem, validator: MotionValidator, objective: Objective, root: Root) -> list:
     """Makers of the search's guide paths from the root to the goal, tried in turn: the cheapest path
-    under the objective, then (if the ship could not sail that one) the shortest."""
+    under the objective, then (if the ship could not sail that one) the shortest. Each is found in
+    the mesh of the window around root and goal, else (the water joining them winds out of the
+    window, as a river does) in the mesh of the whole area."""
     goal = np.asarray(problem.goal, float)
-    mesh = problem.area.navigation_mesh(validator.water_margin_m, MESH_EDGE_M, window(root.position, goal))
-    ends = (root.position, goal, objective)
-    makers = [lambda: _points(guide(mesh, *ends))]
-    if objective.uses_density:
-        makers.append(lambda: _points(shortest_guide(mesh, *ends)))
-    return makers
+
+    def through_mesh(find: Callable) -> Callable[[], np.ndarray | None]:
+        def make() -> np.ndarray | None:
+            for bounds in (window(root.position, goal), None):
+                mesh = problem.area.navigation_mesh(validator.water_margin_m, MESH_EDGE_M, bounds)
+                found = find(mesh, root.position, goal, objective)
+                if found is not None:
+                    return found.points
+            return None
+
+        return make
+
+    return (
+        [through_mesh(guide), through_mesh(shortest_guide)]
+        if objective.uses_density
+        else [through_mesh(guide)]
+    )
 
 
 _DENSITY_SAMPLERS = IdentityCache()  # per density grid and water
@@ -300,10 +313,6 @@ def _sampler(problem: PlanningProblem, params: PlannerParameters, validator: Mot
     dense = _DENSITY_SAMPLERS.get((problem.density, validator.water), None,
                                   lambda: DensitySampler.over(problem.density, validator.water))  # fmt: skip
     return InformedSampler(uniform, problem.area, dense, params.density_share)
-
-
-def _points(found) -> np.ndarray | None:
-    return None if found is None else found.points
 
 
 def _plan(
