@@ -168,7 +168,7 @@ class VesselTimeline:
     @classmethod
     def _smallest_per_day(cls, mmsi: np.ndarray, day: np.ndarray, value: np.ndarray) -> VesselTimeline:
         key = (mmsi.astype(np.int64) << 32) | (day + 2**31)  # by vessel, then day
-        order = np.argsort(key, kind="stable")
+        order = np.argsort(key)  # any order within a vessel-day: its smallest value is the same
         key, value = key[order], value[order]
         starts = np.flatnonzero(np.r_[True, key[1:] != key[:-1]]) if len(key) else np.zeros(0, np.intp)
         smallest = np.minimum.reduceat(value, starts) if len(key) else value

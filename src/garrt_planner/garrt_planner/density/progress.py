@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import sys
+import threading
 import time
 from collections import Counter
 from collections.abc import Sequence
@@ -37,11 +38,16 @@ class ReadProgress:
         self._file_start: dict[str, float] = {}
         self._rows = 0
         self._start = time.perf_counter()
+        self._lock = threading.Lock()  # pieces are read on several threads
 
     def advance(self, piece: AisPiece, input_bytes: int, rows: int) -> None:
         """input_bytes and rows more of the piece are read."""
         if not self.enabled:
             return
+        with self._lock:
+            self._advance(piece, input_bytes, rows)
+
+    def _advance(self, piece: AisPiece, input_bytes: int, rows: int) -> None:
         bar = self._files.get(piece.path)
         if bar is None:
             bar = tqdm(
@@ -60,6 +66,10 @@ class ReadProgress:
     def piece_done(self, piece: AisPiece) -> None:
         if not self.enabled:
             return
+        with self._lock:
+            self._piece_done(piece)
+
+    def _piece_done(self, piece: AisPiece) -> None:
         self._pieces_left[piece.path] -= 1
         if self._pieces_left[piece.path] == 0 and piece.path in self._files:
             self._files.pop(piece.path).close()

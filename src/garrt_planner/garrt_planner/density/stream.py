@@ -21,7 +21,9 @@ from __future__ import annotations
 import threading
 import time
 import zlib
+from collections import deque
 from collections.abc import Callable, Iterable, Iterator, Sequence
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
 from functools import cached_property
 from pathlib import Path
@@ -54,6 +56,7 @@ from garrt_planner.density.progress import ReadProgress
 from garrt_planner.density.projection import RegionProjection, region_projection
 
 DENSITY_FIELDS = ("mmsi", "t", "sog", "lat", "lon", "draught")  # what the density reads of each position
+READERS = 2  # pieces read at once by one process (the machines have 2 cores and more)
 PLOT_SAMPLE = 200_000  # positions kept (a uniform random sample) for the figure's first panel
 KEPT_NAMES = ("input", "in_region", "in_speed_range", "unknown_draught_excluded", "draught_at_least_min")
 _INPUT, _REGION, _SPEED, _UNKNOWN, _KEPT = range(5)
@@ -223,6 +226,21 @@ def prefetched(items: Iterator[T], depth: int = 2) -> Iterator[T]:
         stop.set()
 
 
+def in_order(read: Callable[[AisPiece], T], pieces: Sequence[AisPiece]) -> Iterator[tuple[AisPiece, T]]:
+    """(piece, read(piece)) in the pieces' order, READERS pieces read at a time on threads: one
+    piece's block building and binning hold the interpreter while the other's are parsed."""
+    with ThreadPoolExecutor(READERS) as pool:
+        running: deque = deque()
+        for piece in pieces:
+            running.append((piece, pool.submit(read, piece)))
+            if len(running) >= READERS:
+                done, future = running.popleft()
+                yield done, future.result()
+        while running:
+            done, future = running.popleft()
+            yield done, future.result()
+
+
 def _blocks(piece: AisPiece, plan: BinningPlan) -> Iterator[AisFileData]:
     blocks = iter_blocks(piece, DENSITY_FIELDS, threads=plan.threads)
     return prefetched(blocks) if plan.threads else blocks
@@ -363,22 +381,23 @@ def build_density_grids(
     plan = BinningPlan.of(variants, sample_size)
     bar = ReadProgress(pieces, "reading", progress)
     total, waiting = PartialDensity.empty(plan), []
-    try:
-        for piece in pieces:  # summed as read: memory holds one piece's counts besides the total
-            result = first_pass(piece, plan, bar.advance)
+    try:  # summed as read: memory holds READERS pieces' counts besides the total
+        for piece, result in in_order(lambda piece: first_pass(piece, plan, bar.advance), pieces):
             total.merge(result.density, sample_size)
             waiting.append(result.waiting)
             bar.piece_done(piece)
     finally:
         bar.close()
     timings = {"read_bin": time.perf_counter() - start}
-    again = pieces_to_read_again(waiting, total.timeline)
+    again = [pieces[k] for k in pieces_to_read_again(waiting, total.timeline)]
     start = time.perf_counter()
-    bar = ReadProgress([pieces[k] for k in again], "second pass (draught)", progress)
+    bar = ReadProgress(again, "second pass (draught)", progress)
     try:
-        for k in again:
-            total.merge(second_pass(pieces[k], plan, total.timeline, bar.advance), sample_size)
-            bar.piece_done(pieces[k])
+        for piece, part in in_order(
+            lambda piece: second_pass(piece, plan, total.timeline, bar.advance), again
+        ):
+            total.merge(part, sample_size)
+            bar.piece_done(piece)
     finally:
         bar.close()
     timings["second_pass"] = time.perf_counter() - start
@@ -391,7 +410,7 @@ def assemble(
     paths: Sequence[str | Path],
     timings: dict,
     pieces: Sequence[AisPiece],
-    again: Sequence[int],
+    again: Sequence,  # the pieces read a second time (or their indices)
 ) -> tuple[list[DensityGrid], dict]:
     """Grids and report from the merged passes (both engines)."""
     start = time.perf_counter()
