@@ -2,8 +2,9 @@
 
 Measured side by side in one run and written to bench/results/planner.json (plus planner.png):
 1. convergence for w1 = 0 (no targets, no turning limit) against the exact optimum of a visibility
-   graph: the best cost / optimum at 0.1, 0.25, 0.5, 1 and 2 s (median over seeds), and the time to
-   the first solution;
+   graph of the water at the planner's margin (where its paths must stay; OMPL gets the same water):
+   the best cost / optimum at 0.1, 0.25, 0.5, 1 and 2 s (median over seeds), and the time to the
+   first solution;
 2. OMPL 2.0.1 RRTstar and InformedRRTstar (PyPI wheel, when importable) on the same polygon with
    the same step, their path length / optimum at the same budgets and whether their path stays in
    the water (OMPL checks motions at discrete points);
@@ -35,7 +36,7 @@ from garrt_enc.chart_reader import read_charts  # noqa: E402
 from garrt_enc.under_keel import UnderKeelClearance  # noqa: E402
 from garrt_planner.density.grid import DensityGrid  # noqa: E402
 from garrt_planner.encounter.kinematics import OwnShip, Vessel  # noqa: E402
-from garrt_planner.planning.planner import PlannerParameters, PlanningProblem, plan  # noqa: E402
+from garrt_planner.planning.planner import PlannerParameters, PlanningProblem, _validator, plan  # noqa: E402
 from garrt_planner.search.exact_shortest_path import shortest_path  # noqa: E402
 from garrt_planner.search.rrt_star import SearchParameters  # noqa: E402
 
@@ -101,6 +102,14 @@ def run_planner(area, seed, budget, iterations=None, sampler="triangulation", in
     problem = PlanningProblem(area, own_ship(course, turning_radius), tuple(GOAL), list(targets), density,
                               plan_without_risk=True)  # fmt: skip
     return plan(problem, PlannerParameters(w1=w1, w2=1.0, search=search, sampler=sampler, shortcut=False))
+
+
+def margin_water(area):
+    """The water run_planner's plans keep to: at the track's margin (half the beam, the cross-track
+    allowance, the chord error) from unsafe water."""
+    course = float(np.arctan2(*(GOAL - START)))
+    problem = PlanningProblem(area, own_ship(course), tuple(GOAL), plan_without_risk=True)
+    return _validator(problem, PlannerParameters(), [])[0].water
 
 
 def convergence(area, optimum: float) -> dict:
@@ -243,7 +252,9 @@ def main() -> int:
     area, _ = build_navigable_area(
         chart, UnderKeelClearance.charted_only(9.5, 0.5), GEOFILTER, simplify_m=10.0
     )
-    optimum, exact_path = shortest_path(area.geometry, START, GOAL)
+    water = margin_water(area)  # GARRT, OMPL and the optimum all in the water at the planner's margin
+    optimum, _ = shortest_path(water, START, GOAL)
+    _, exact_path = shortest_path(area.geometry, START, GOAL)  # the lane and the course of the rates
     progress(f"exact optimum {optimum:.1f} m (straight line {np.linalg.norm(GOAL - START):.1f} m)")
     results = {
         "machine": {
@@ -261,7 +272,7 @@ def main() -> int:
             "optimum_m": optimum,
         },  # fmt: skip
         "convergence_w1_0": convergence(area, optimum),
-        "ompl": ompl_runs(area.geometry, START, GOAL, optimum),
+        "ompl": ompl_runs(water, START, GOAL, optimum),
         "rates": rates(area, lane_density(area, exact_path), exact_path),
         "samplers_uninformed": samplers(area, optimum),
     }
