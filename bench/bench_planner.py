@@ -182,17 +182,17 @@ def ompl_runs(geometry, start: np.ndarray, goal: np.ndarray, optimum: float, bud
     return out
 
 
-def rates(area, density, exact_path: np.ndarray) -> dict:
-    """Iterations per second; with a turning limit the own ship heads along the optimum's first leg
-    (heading for the goal it would face a bank 174 m away that it cannot turn away from)."""
+def rates(area, density) -> dict:
+    """Iterations per second; with a turning limit the own ship heads north, along the channel (heading
+    for the goal or along the optimum's first leg it faces a bank 174 m away that it cannot turn away
+    from at R 500 m while keeping its 54 m margin)."""
     out = {}
-    first_leg = float(np.arctan2(*(exact_path[1] - exact_path[0])))
     head_on = Vessel(
         *(0.5 * (START + GOAL) + [200.0, 0.0]), float(np.arctan2(*(START - GOAL))), 5.0, 150.0, 1
     )
     cases = {"w1=0": {}, "w1=1 density": {"w1": 1.0, "density": density},
              "w1=1 density + head-on target, R_min 500 m": {"w1": 1.0, "density": density, "targets": [head_on],
-                                                              "turning_radius": 500.0, "course": first_leg}}  # fmt: skip
+                                                              "turning_radius": 500.0, "course": 0.0}}  # fmt: skip
     for name, kw in cases.items():
         progress(f"iterations per second, {name}")
         cpu = time.process_time()
@@ -273,7 +273,7 @@ def main() -> int:
         },  # fmt: skip
         "convergence_w1_0": convergence(area, optimum),
         "ompl": ompl_runs(water, START, GOAL, optimum),
-        "rates": rates(area, lane_density(area, exact_path), exact_path),
+        "rates": rates(area, lane_density(area, exact_path)),
         "samplers_uninformed": samplers(area, optimum),
     }
     results["wall_time_s"] = time.perf_counter() - start
