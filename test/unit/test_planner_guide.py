@@ -121,19 +121,22 @@ def test_a_guide_the_ship_cannot_sail_to_the_goal_leaves_the_tree_as_it_was():
 
 
 def test_a_bend_too_tight_beside_the_goal_is_cut_by_a_motion_straight_to_the_goal():
-    """Open water; the guide runs 3,500 m north, then 150 m east to the goal. With a turning radius
-    of 500 m the goal lies inside the turning circle of every point near the corner, so following the
-    guide to its end costs a loop; a turn begun 1 km before the corner reaches it at no more than the
-    guide's length (3,650 m). The adopted path must cost at most that plus the guide's slack."""
+    """Open water with an island east of the guide, which runs 3,500 m north, then 150 m east to the
+    goal. With a turning radius of 500 m the goal lies inside the turning circle of every point near
+    the corner, so following the guide to its end costs a loop; the island blocks the motion from
+    the root straight to the goal, so a node along the guide, past the island, must turn for the
+    goal. The adopted path costs at most the guide's length (3,650 m) plus the guide's slack."""
     from garrt_planner.search.rrt_star import GUIDE_COST_SLACK, RRTStar, SearchParameters
 
-    area = NavigableArea.from_geometry(shapely.box(0.0, 0.0, 6000.0, 6000.0), FRAME, draught_m=9.0)
-    own = _ship(1000.0, 500.0, 0.0, radius=500.0)
-    guide = np.array([own.position, (1000.0, 4000.0), (1150.0, 4000.0)])
+    water = shapely.box(0.0, 0.0, 6000.0, 6000.0).difference(shapely.box(940.0, 1500.0, 1300.0, 2500.0))
+    area = NavigableArea.from_geometry(water, FRAME, draught_m=9.0)
+    own = _ship(900.0, 500.0, 0.0, radius=500.0)
+    guide = np.array([own.position, (900.0, 4000.0), (1050.0, 4000.0)])
     search = RRTStar(MotionValidator(area, own), grounding_aware_objective(0.0, 1.0, None),
                      InformedSampler(area.triangulation_sampler(), area), guide[-1],
                      SearchParameters(time_budget_s=None, max_iterations=1))  # fmt: skip
     assert search.adopt_guide(guide) > 0 and search.goal_index > 0
+    assert search.parent[search.goal_index] != 0  # not from the root: the island is in the way
     assert search.node_cost[search.goal_index] <= 3650.0 * (1.0 + GUIDE_COST_SLACK)
 
 

@@ -276,7 +276,14 @@ def test_the_goal_on_the_route_keeps_the_tracks_margin_from_the_shore():
 
 
 @pytest.mark.parametrize(
-    "field, value", [("beam_m", math.inf), ("beam_m", math.nan), ("length", -3.0), ("length", 1e200)]
+    "field, value",
+    [
+        ("beam_m", math.inf),
+        ("beam_m", math.nan),
+        ("length", -3.0),
+        ("length", 1e200),
+        ("yaw_time_constant_s", math.nan),
+    ],
 )
 def test_an_own_ship_that_cannot_be_planned_from_gets_its_goal_and_the_planners_refusal(field, value):
     """The goal's margin comes from the own ship; one with a broken beam or length (or one so long

@@ -381,7 +381,7 @@ def build_density_grids(
     plan = BinningPlan.of(variants, sample_size)
     bar = ReadProgress(pieces, "reading", progress)
     total, waiting = PartialDensity.empty(plan), []
-    try:  # summed as read: memory holds READERS pieces' counts besides the total
+    try:  # summed as read: memory holds READERS + 1 pieces' counts besides the total
         for piece, result in in_order(lambda piece: first_pass(piece, plan, bar.advance), pieces):
             total.merge(result.density, sample_size)
             waiting.append(result.waiting)
@@ -389,13 +389,12 @@ def build_density_grids(
     finally:
         bar.close()
     timings = {"read_bin": time.perf_counter() - start}
-    again = [pieces[k] for k in pieces_to_read_again(waiting, total.timeline)]
+    timeline = total.timeline  # merged once here: the readers' threads only look it up
+    again = [pieces[k] for k in pieces_to_read_again(waiting, timeline)]
     start = time.perf_counter()
     bar = ReadProgress(again, "second pass (draught)", progress)
     try:
-        for piece, part in in_order(
-            lambda piece: second_pass(piece, plan, total.timeline, bar.advance), again
-        ):
+        for piece, part in in_order(lambda piece: second_pass(piece, plan, timeline, bar.advance), again):
             total.merge(part, sample_size)
             bar.piece_done(piece)
     finally:

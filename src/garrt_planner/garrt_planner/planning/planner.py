@@ -147,15 +147,22 @@ def _finite(*values: float) -> bool:
 
 def own_ship_error(own: OwnShip) -> str | None:
     """Why the own ship's state cannot be planned from (NaN, negative speed, ...), or None."""
-    if not _finite(own.east, own.north, own.course, own.speed, own.length, own.turning_radius, own.beam):
+    if not _finite(own.east, own.north, own.course, own.speed, own.length, own.turning_radius, own.beam,
+                   own.yaw_time_constant):  # fmt: skip
         return "own ship state has a NaN or infinite field"
-    if own.speed <= 0.0 or own.length <= 0.0 or own.turning_radius < 0.0 or own.beam <= 0.0:
+    if (
+        own.speed <= 0.0
+        or own.length <= 0.0
+        or own.turning_radius < 0.0
+        or own.beam <= 0.0
+        or own.yaw_time_constant < 0.0
+    ):
         return (
-            "own ship needs speed > 0, length > 0, beam > 0, turning radius >= 0 "
-            f"(got {own.speed}, {own.length}, {own.beam}, {own.turning_radius})"
+            "own ship needs speed > 0, length > 0, beam > 0, turning radius >= 0, yaw time constant >= 0 "
+            f"(got {own.speed}, {own.length}, {own.beam}, {own.turning_radius}, {own.yaw_time_constant})"
         )
     if not math.isfinite(0.5 * own.beam + default_cross_track_allowance(own)):
-        return "own ship's length, beam and turning radius give no finite margin for its track"
+        return "own ship's beam, speed, yaw time constant and turning radius give no finite track margin"
     return None
 
 

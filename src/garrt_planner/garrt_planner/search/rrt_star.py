@@ -44,7 +44,8 @@ COST_TOLERANCE = 1e-9
 INITIAL_CAPACITY = 20000
 # Sailing a guide (adopt_guide): via points at most GUIDE_SPACING_STEPS steps apart along it, each
 # on the guide's course over GUIDE_COURSE_STEPS steps either side; one motion reaches at most
-# GUIDE_REACH_STEPS steps along the guide and may cost GUIDE_COST_SLACK more than the part it replaces.
+# GUIDE_REACH_STEPS steps along the guide, or the goal from anywhere, and may cost GUIDE_COST_SLACK
+# more than the part it replaces.
 GUIDE_SPACING_STEPS = 1.0 / 3.0
 GUIDE_COURSE_STEPS = 0.5
 GUIDE_REACH_STEPS = 3.0
