@@ -35,7 +35,7 @@ from garrt_planner.planning.track import fillet_track
 from garrt_planner.planning.waypoints import Waypoint, make_waypoints
 from garrt_planner.search.cache import IdentityCache
 from garrt_planner.search.guide import MESH_EDGE_M, guide, shortest_guide, window
-from garrt_planner.search.motion_validator import MotionValidator, default_cross_track_allowance
+from garrt_planner.search.motion_validator import MotionValidator, lateral_margin
 from garrt_planner.search.objective import DensityField, Objective, grounding_aware_objective
 from garrt_planner.search.rrt_star import Root, RRTStar, SearchParameters, SearchResult, TreePath
 from garrt_planner.search.samplers import DensitySampler, InformedSampler
@@ -161,7 +161,7 @@ def own_ship_error(own: OwnShip) -> str | None:
             "own ship needs speed > 0, length > 0, beam > 0, turning radius >= 0, yaw time constant >= 0 "
             f"(got {own.speed}, {own.length}, {own.beam}, {own.turning_radius}, {own.yaw_time_constant})"
         )
-    if not math.isfinite(0.5 * own.beam + default_cross_track_allowance(own)):
+    if not math.isfinite(lateral_margin(own)):
         return "own ship's beam, speed, yaw time constant and turning radius give no finite track margin"
     return None
 

@@ -44,6 +44,14 @@ def default_cross_track_allowance(own: OwnShip) -> float:
     return max(MIN_CROSS_TRACK_ALLOWANCE_M, CROSS_TRACK_LAG_FACTOR * lag * lag / own.turning_radius)
 
 
+def lateral_margin(own: OwnShip, cross_track_allowance_m: float | None = None) -> float:
+    """How far the track keeps from unsafe water: half the beam plus the cross-track allowance (None:
+    default_cross_track_allowance)."""
+    if cross_track_allowance_m is None:
+        cross_track_allowance_m = default_cross_track_allowance(own)
+    return 0.5 * own.beam + cross_track_allowance_m
+
+
 class Motions:
     """k curves and their polylines (made when first needed): points (k, m, 2), each within
     `chord_error_m` inside the true arcs, and the arc length at each point (k, m)."""
@@ -129,7 +137,7 @@ class MotionValidator:
     @property
     def lateral_margin_m(self) -> float:
         """How far the track keeps from unsafe water: half the beam plus the cross-track allowance."""
-        return 0.5 * self.own_ship.beam + self.cross_track_allowance_m
+        return lateral_margin(self.own_ship, self.cross_track_allowance_m)
 
     @property
     def water_margin_m(self) -> float:
