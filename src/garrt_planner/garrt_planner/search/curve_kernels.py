@@ -98,7 +98,11 @@ def turn_straight_turn(
 
 @njit(cache=True)
 def _arc_point(x, y, course, side, radius, phi):
-    """Where a turn of `side` from (x, y, course) is after turning phi: x, y, course."""
+    """Where a turn of `side` from (x, y, course) is after turning phi: x, y, course. No turn is the
+    start exactly: a polyline's repeated points are then true zero chords, never a rounding step
+    across a target's track line that one batch sees and another does not."""
+    if phi == 0.0:
+        return x, y, course
     ox = x + side * radius * math.cos(course)
     oy = y - side * radius * math.sin(course)
     heading = course + side * phi

@@ -15,6 +15,7 @@ from planner_fixtures import FRAME
 from garrt_enc.area.navigable_area import NavigableArea
 from garrt_planner.encounter.kinematics import OwnShip
 from garrt_planner.search.motion_validator import CHORD_ERROR_M, MotionValidator, ShipMotion
+from garrt_planner.search.steering import Curves
 
 RADIUS = 300.0
 
@@ -87,3 +88,27 @@ def test_a_motion_is_checked_alike_alone_and_among_others():
         alone = motions.select(np.array([i]))
         assert np.array_equal(np.unique(alone.points[0], axis=0), np.unique(motions.points[i], axis=0))
         assert validator.valid(alone, 0.0)[0] == together[i]
+
+
+def _without_repeats(points: np.ndarray) -> np.ndarray:
+    """The points with exact consecutive repeats dropped (no tolerance)."""
+    return points[np.concatenate([[True], np.any(np.diff(points, axis=0) != 0.0, axis=1)])]
+
+
+def test_a_motion_padded_in_its_batch_repeats_its_points_exactly():
+    """Turn-straight motions batched with turn-straight-turn ones get padded to the same number of
+    points. The padding must repeat their end exactly, and every polyline must start exactly at its
+    state: a pad point off by a rounding step is a chord that can cross a target's track line where the
+    goal lies on it, so the check of a motion would change with its batch."""
+    rng = np.random.default_rng(7)
+    starts, courses = rng.uniform(-500, 500, (100, 2)), rng.uniform(-math.pi, math.pi, 100)
+    targets, end_courses = rng.uniform(-3000, 3000, (100, 2)), rng.uniform(-math.pi, math.pi, 100)
+    motion = ShipMotion(RADIUS)
+    straight_on = motion.to_points(starts, courses, targets).curves
+    batch = motion.sampled(
+        Curves.joined([straight_on, motion.to_states(starts, courses, targets, end_courses).curves])
+    )
+    assert np.array_equal(batch.points[:, 0], np.concatenate([starts, starts]))
+    for i in range(len(straight_on)):
+        alone = motion.sampled(straight_on.select(np.array([i]))).points[0]
+        assert np.array_equal(_without_repeats(batch.points[i]), _without_repeats(alone))
