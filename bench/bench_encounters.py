@@ -324,9 +324,10 @@ def summary(results: list[dict]) -> dict:
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="the small subset (under a minute)")
+    parser.add_argument("--only", metavar="TEXT", help="only the cases whose name contains TEXT (not recorded)")
     args = parser.parse_args()
     started = time.perf_counter()
-    chosen = [c for c in cases() if c.quick or not args.quick]
+    chosen = [c for c in cases() if (c.quick or not args.quick) and (args.only or "") in c.name]
     budget_s = QUICK_BUDGET_S if args.quick else BUDGET_S
     results = []
     for case in chosen:
@@ -340,10 +341,12 @@ def main() -> int:
         "load_average_at_start": os.getloadavg()[0], "summary": summary(results), "cases": results,
         "wall_time_s": time.perf_counter() - started,
     }  # fmt: skip
+    print(json.dumps(report["summary"], indent=1))
+    if args.only:
+        return 0
     out = QUICK_RESULT if args.quick else RESULT
     out.parent.mkdir(parents=True, exist_ok=True)
     out.write_text(json.dumps(report, indent=1) + "\n")
-    print(json.dumps(report["summary"], indent=1))
     return 0
 
 
