@@ -24,8 +24,10 @@ from garrt_planner.encounter.colregs import (
     STAND_ON,
     Assessment,
     Encounter,
+    SideRule,
     acted_on,
     assess,
+    starboard_preferred,
 )
 from garrt_planner.encounter.kinematics import Vessel
 from garrt_planner.encounter.target_domain import points_in_domains
@@ -60,8 +62,11 @@ SHORTENING_SHARE = 0.05  # the last part of the time budget, kept for shortening
 # own, asks for the preferred passing distance and a readily apparent first alteration; without a path
 # after FIRST_TRY_SHARE of the iterations or time, the search starts afresh asking for half the
 # distance, and from RELAXED_SHARE on (in the same tree: it stays valid) for the comfort zones alone.
+# Where the rules leave the passing side free, the side a master prefers is asked of all of these,
+# and dropped only from SIDE_FREE_SHARE on.
 FIRST_TRY_SHARE = 0.15
 RELAXED_SHARE = 0.3
+SIDE_FREE_SHARE = 0.6
 
 
 def _route_points(problem: PlanningProblem) -> np.ndarray:
@@ -224,7 +229,8 @@ def _plan(
         )
         if result.track is not None:
             return result
-    search = _Search(problem, params, validator, objective, reaction, sampler, started_at, stop)
+    search = _Search(problem, params, validator, objective, reaction, starboard_preferred(assessments), sampler,
+                     started_at, stop)  # fmt: skip
     return search.into(result, search_deadline, shortening_deadline, _describe(give_way, why))
 
 
@@ -273,6 +279,7 @@ class _Search:
     validator: MotionValidator
     objective: Objective
     reaction: Curves  # the reaction straight the track begins with
+    preferred_passing: list[SideRule] | None  # asked of the tries before the last relaxation (rules 13, 18)
     sampler: Sampler | None
     started_at: float
     stop: Callable[[int, float], bool] | None
@@ -308,15 +315,26 @@ class _Search:
         preferred, min_alteration = params.preferred_cpa_m, math.radians(params.min_alteration_deg)
         if not validator.targets or not (preferred > 0.0 or min_alteration > 0.0):
             return self._search(root, validator, deadline), validator, 0.0
-        first = _with_preferences(validator, reaction, preferred, min_alteration)
+        first = self._side_preferred(_with_preferences(validator, reaction, preferred, min_alteration))
         tried = self._search(root, first, deadline, give_up_at=FIRST_TRY_SHARE)
         if tried.path is not None:
             return tried, first, preferred
-        if preferred <= 0.0:
-            return self._search(root, validator, deadline, tried), validator, 0.0
-        half = _with_preferences(validator, reaction, 0.5 * preferred, 0.0)
-        found = self._search(root, half, deadline, tried, relaxations=[(RELAXED_SHARE, validator)])
-        return (found, half, 0.5 * preferred) if found.relaxed == 0 else (found, validator, 0.0)
+        half = self._side_preferred(_with_preferences(validator, reaction, 0.5 * preferred, 0.0))
+        ladder = [half] if preferred > 0.0 else []
+        ladder += [self._side_preferred(validator)] if self.preferred_passing is not None else []
+        ladder += [validator]
+        relaxations = list(zip((RELAXED_SHARE, SIDE_FREE_SHARE)[3 - len(ladder) :], ladder[1:], strict=True))
+        found = self._search(root, ladder[0], deadline, tried, relaxations=relaxations)
+        kept = 0.5 * preferred if found.relaxed == 0 and preferred > 0.0 else 0.0
+        return found, ladder[found.relaxed], kept
+
+    def _side_preferred(self, validator: MotionValidator) -> MotionValidator:
+        """The validator asking also for the passing a master prefers where the rules leave the side
+        free (the tries that ask for more than the comfort zones; the last relaxation drops it too)."""
+        if self.preferred_passing is None:
+            return validator
+        rules = [*validator.side_rules, *self.preferred_passing]
+        return dataclasses.replace(validator, starboard_first=True, side_rules=rules)
 
     def _search(self, root: Root, validator: MotionValidator, deadline: float | None,
                 before: SearchResult | None = None, give_up_at: float | None = None,

@@ -42,6 +42,10 @@ MIN_CROSS_TRACK_ALLOWANCE_M = 10.0  # straights and gentle turns: a track contro
 # is no alteration (rounding of the steering).
 ON_TRACK_TOLERANCE_M = 1.0
 TURN_TOLERANCE_RAD = 1e-3
+# A course within this of the own course is no alteration yet (one a radar observer would not see):
+# the first alteration to starboard must be the first turn beyond it, so a jog of a degree to
+# starboard does not open the way to port.
+UNSEEN_ALTERATION_RAD = np.radians(5.0)
 ALTERATION_HOLD_S = 60.0  # a readily apparent alteration is held this long: a radar plot shows it
 
 
@@ -192,26 +196,45 @@ class MotionValidator:
 
     def first_alteration_refused(self, curves: Curves) -> np.ndarray:
         """True for each curve that starts unaltered (on the own ship's track ahead, on its course) and
-        whose first turn is to port (side -1) when starboard_first, or less than min_alteration_rad or
-        not followed by ALTERATION_HOLD_S of straight when that is set."""
+        whose first turn is less than min_alteration_rad or not followed by ALTERATION_HOLD_S of straight
+        when that is set; and, when starboard_first, each curve whose first seen alteration is to port."""
         own = self.own_ship
         ahead = np.array([np.sin(own.course), np.cos(own.course)])
         offset = curves.start - own.position
-        across = offset @ np.array([ahead[1], -ahead[0]])
-        unaltered = (
-            (offset @ ahead >= -ON_TRACK_TOLERANCE_M)
-            & (np.abs(across) <= ON_TRACK_TOLERANCE_M)
-            & (np.abs(wrap_angle(curves.course - own.course)) <= TURN_TOLERANCE_RAD)
-        )
-        turns_first = curves.turn1 > TURN_TOLERANCE_RAD
-        first_turn = np.where(turns_first, curves.turn1, curves.turn2)
-        first_side = np.where(turns_first, curves.side1, curves.side2)
-        altering = first_turn > TURN_TOLERANCE_RAD
-        refused = self.starboard_first & (first_side < 0.0)
+        along, across = offset @ ahead, offset @ np.array([ahead[1], -ahead[0]])
+        refused = np.zeros(len(curves), bool)
+        if self.starboard_first:
+            refused |= self._first_seen_alteration_to_port(curves, along, across)
         if self.min_alteration_rad > 0.0:
+            unaltered = (
+                (along >= -ON_TRACK_TOLERANCE_M)
+                & (np.abs(across) <= ON_TRACK_TOLERANCE_M)
+                & (np.abs(wrap_angle(curves.course - own.course)) <= TURN_TOLERANCE_RAD)
+            )
+            turns_first = curves.turn1 > TURN_TOLERANCE_RAD
+            first_turn = np.where(turns_first, curves.turn1, curves.turn2)
             held = turns_first & (curves.straight >= ALTERATION_HOLD_S * own.speed)
-            refused |= (first_turn < self.min_alteration_rad) | ~held
-        return unaltered & altering & refused
+            small = (first_turn < self.min_alteration_rad) | ~held
+            refused |= unaltered & (first_turn > TURN_TOLERANCE_RAD) & small
+        return refused
+
+    def _first_seen_alteration_to_port(
+        self, curves: Curves, along: np.ndarray, across: np.ndarray
+    ) -> np.ndarray:
+        """True for each curve that starts before any seen alteration (its course within
+        UNSEEN_ALTERATION_RAD of the own course, in the cone of that half-angle around the own track
+        ahead) and whose turns first take the course beyond that angle to port."""
+        spread = np.tan(UNSEEN_ALTERATION_RAD) * np.maximum(along, 0.0) + ON_TRACK_TOLERANCE_M
+        start = wrap_angle(curves.course - self.own_ship.course)
+        unseen = (
+            (along >= -ON_TRACK_TOLERANCE_M)
+            & (np.abs(across) <= spread)
+            & (np.abs(start) <= UNSEEN_ALTERATION_RAD)
+        )
+        after_first = start + curves.side1 * curves.turn1
+        after_second = after_first + curves.side2 * curves.turn2
+        first_seen = np.where(np.abs(after_first) > UNSEEN_ALTERATION_RAD, after_first, after_second)
+        return unseen & (first_seen < -UNSEEN_ALTERATION_RAD)
 
     def clear_of_targets(self, motions: Motions, t0: np.ndarray) -> np.ndarray:
         """True for each motion, sailed from time t0, that enters no comfort zone and breaks no side rule."""

@@ -17,7 +17,13 @@ from planner_fixtures import KNOT, own_ship, params, problem, sailed, target
 
 from garrt_enc.area.navigable_area import NavigableArea
 from garrt_enc.local_frame import LocalFrame
-from garrt_planner.encounter.colregs import Encounter, assess, classify, last_moment_tcpa_s
+from garrt_planner.encounter.colregs import (
+    Encounter,
+    assess,
+    classify,
+    last_moment_tcpa_s,
+    starboard_preferred,
+)
 from garrt_planner.encounter.kinematics import OwnShip, Vessel
 from garrt_planner.planning.planner import plan
 from garrt_planner.planning.problem import Status
@@ -187,6 +193,48 @@ def test_a_give_way_vessel_first_alters_to_starboard(targets):
     assert all(_outside_zone(positions, times, t) for t in targets)
 
 
+@pytest.mark.parametrize(
+    "slower",
+    [target(-150.0, 2500.0, 0.0, 5.0, mmsi=1), target(150.0, 2500.0, 358.0, 5.0, mmsi=1)],
+    ids=["a little to port", "a little to starboard"],
+)
+def test_overtaking_first_alters_to_starboard_where_the_water_allows(slower):
+    """Rule 13 leaves the side free; the plan still first alters to starboard and passes her on her
+    starboard side, as a master would (and as the vessel overtaken expects), also where port would be
+    the shorter way round."""
+    prob = problem(OPEN, OWN, (0.0, 12000.0), [slower], plan_without_risk=False)
+    result = plan(prob, params(iterations=3000))
+    assert result.status == Status.SUCCESS and result.encounter == Encounter.OVERTAKING, result.message
+    positions, times = sailed(result, OWN.speed)
+    assert _first_alteration_deg(result) > 0.0
+    assert _outside_zone(positions, times, slower)
+    assert _abeam_sides(positions, times, slower) == [1.0]
+
+
+def test_an_overtaken_vessel_is_asked_to_be_passed_on_her_starboard_side():
+    """Where rule 13 leaves the side free, the tries before the last ask for the side a master takes:
+    a northbound vessel 2.5 km ahead is passed 600 m to her east (her starboard side), not her west."""
+    slower = target(0.0, 2500.0, 0.0, 5.0, length=100.0, mmsi=1)
+    assessments = assess(OWN, [slower])
+    assert assessments[0].encounter == Encounter.OVERTAKING
+    rules = starboard_preferred(assessments)
+    starts = np.array([[600.0, 0.0], [-600.0, 0.0]])
+    for side_rules, expected in ((rules, [True, False]), ([], [True, True])):
+        validator = MotionValidator(OPEN, OWN, [slower], side_rules)
+        past = validator.motion.to_points(starts, np.zeros(2), starts + [0.0, 12000.0])
+        assert validator.clear_of_targets(past, np.zeros(2)).tolist() == expected
+
+
+def _abeam_sides(positions: np.ndarray, times: np.ndarray, tgt: Vessel) -> list[float]:
+    """The side of the target (+1 her starboard, -1 her port) on which each sailed crossing of her beam
+    line lies (plain trigonometry in her frame)."""
+    rel = positions - (tgt.position + times[:, None] * tgt.velocity)
+    ahead = np.array([math.sin(tgt.course), math.cos(tgt.course)])
+    x, y = rel @ ahead, rel @ np.array([ahead[1], -ahead[0]])
+    crossings = np.flatnonzero(np.sign(x[1:]) != np.sign(x[:-1]))
+    return [float(np.sign(y[i])) for i in crossings]
+
+
 def test_in_open_water_the_plan_passes_at_the_preferred_distance_after_a_readily_apparent_alteration():
     """Head-on in open water: every sailed point keeps the preferred 0.5 nmi (926 m) from the target's
     centre, and the first alteration is at least 30 deg (rule 8(b))."""
@@ -227,6 +275,20 @@ def test_a_motion_from_the_unaltered_track_may_not_turn_to_port_first():
         np.array([[300.0, 500.0]]), np.zeros(1), np.array([[-2000.0, 3000.0]])
     )
     assert validator.valid(altered, np.zeros(1)).tolist() == [True]  # off the track: already altered
+
+
+def test_a_jog_of_a_degree_to_starboard_does_not_open_the_way_to_port():
+    """After a 1 deg turn to starboard held for 1.5 km, the ship is 26 m off its track and no
+    alteration is seen yet (5 deg is one a radar observer sees): the next turn to port is still the
+    first alteration and refused. After a 35 deg alteration to starboard, a turn to port is free."""
+    validator = MotionValidator(OPEN, OWN, starboard_first=True)
+    jogged = np.array([[26.0, 1500.0]])
+    motions = validator.motion.to_points(jogged, np.radians([1.0]), np.array([[-2000.0, 4000.0]]))
+    assert validator.valid(motions, np.zeros(1)).tolist() == [False]
+    seen = validator.motion.to_points(jogged, np.radians([35.0]), np.array([[-2000.0, 4000.0]]))
+    assert validator.valid(seen, np.zeros(1)).tolist() == [True]
+    slight = validator.motion.to_points(jogged, np.radians([1.0]), np.array([[0.0, 4000.0]]))
+    assert validator.valid(slight, np.zeros(1)).tolist() == [True]  # back 1.6 deg: no alteration to port
 
 
 def test_the_swept_hull_is_kept_out_of_the_zone():
