@@ -9,9 +9,10 @@
   `risk_tcpa_s` and comes within `risk_dcpa_m`.
 - Rule 13: a vessel coming up with another from more than 22.5 deg abaft her beam overtakes; in
   doubt she assumes she does (13(c)): the own ship on the limit overtakes.
-- Rule 14: the target ahead or nearly ahead (`head_on_bearing_deg`) on a reciprocal or nearly
-  reciprocal course (`reciprocal_deg`); 14(c): in doubt, head-on: within `doubt_band_deg` beyond
-  either limit the encounter is taken as head-on.
+- Rule 14: the target ahead or nearly ahead (`nearly_ahead_deg`) on a reciprocal or nearly
+  reciprocal course (`reciprocal_deg`), showing her masthead lights in line or both sidelights: the
+  own ship within `head_on_aspect_deg` of her bow (14(b)); 14(c): in doubt, head-on: within
+  `doubt_band_deg` beyond each limit the encounter is taken as head-on.
 - Rule 15: otherwise a crossing: the own ship gives way to a target on her starboard side and
   does not cross ahead of it (within `crossing_ahead_m`); with the target to port she stands on.
 - Rule 17: a STAND_ON plan keeps course and speed while the give-way vessel is to act; it is held
@@ -59,8 +60,11 @@ class RuleParameters:
     risk_dcpa_m: float = 1852.0  # rule 7: a closest approach within 1 nmi ...
     risk_tcpa_s: float = 1200.0  # ... within 20 minutes
     min_under_way_kn: float = 0.5  # below this a vessel makes no way: not under way for the rules
-    head_on_bearing_deg: float = 6.0  # 14(b): both sidelights seen (Annex I 9(a): 1-3 deg over ahead)
-    reciprocal_deg: float = 6.0  # ... on a course within this of reciprocal
+    nearly_ahead_deg: float = 11.25  # 14(b): she is seen ahead or nearly ahead: within a point of the bow
+    reciprocal_deg: float = 6.0  # 14(a): on a course within this of reciprocal
+    # 14(b): her masthead lights in line, both sidelights seen: the own ship within this of her bow
+    # (Annex I 9(a): the sidelights show 1-3 deg across the bow)
+    head_on_aspect_deg: float = 6.0
     doubt_band_deg: float = 10.0  # 14(c): this far beyond either limit is still taken as head-on
     crossing_ahead_m: float = 1852.0  # 15: the give-way vessel never crosses her track this close ahead
     # 17: a stand-on plan is sailed only until the give-way vessel's failure to act becomes apparent
@@ -111,8 +115,9 @@ def obligation(own: Ship, target: Target, rules: RuleParameters) -> Obligation:
     off_reciprocal = math.degrees(abs(math.remainder(target.course - own.course - math.pi, 2.0 * math.pi)))
     doubt = rules.doubt_band_deg
     if (
-        abs(math.degrees(target_seen)) <= rules.head_on_bearing_deg + doubt
+        abs(math.degrees(target_seen)) <= rules.nearly_ahead_deg + doubt
         and off_reciprocal <= rules.reciprocal_deg + doubt
+        and abs(math.degrees(own_seen)) <= rules.head_on_aspect_deg + doubt
     ):
         return Obligation.HEAD_ON
     return Obligation.GIVE_WAY if target_seen >= 0.0 else Obligation.STAND_ON

@@ -40,6 +40,10 @@ def _target_at(
         (-17.0, 180.0, Obligation.STAND_ON),  # ... from port
         (3.0, 195.0, Obligation.HEAD_ON),  # 15 deg off reciprocal: in the band
         (3.0, 197.0, Obligation.GIVE_WAY),  # 17 deg off: crossing
+        # 14(b): she has the own ship 3 deg off her bow (18 - 15), her masthead lights nearly in line
+        (18.0, 195.0, Obligation.HEAD_ON),
+        (18.0, 165.0, Obligation.GIVE_WAY),  # the own ship 33 deg off her bow: one sidelight, crossing
+        (22.0, 195.0, Obligation.GIVE_WAY),  # beyond a point of the bow and the band: not nearly ahead
         (45.0, 270.0, Obligation.GIVE_WAY),  # 15: crossing from starboard
         (-45.0, 90.0, Obligation.STAND_ON),  # 15: crossing from port: stand on (17)
     ],
