@@ -324,7 +324,9 @@ def summary(results: list[dict]) -> dict:
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="the small subset (under a minute)")
-    parser.add_argument("--only", metavar="TEXT", help="only the cases whose name contains TEXT (not recorded)")
+    parser.add_argument(
+        "--only", metavar="TEXT", help="only the cases whose name contains TEXT (not recorded)"
+    )
     args = parser.parse_args()
     started = time.perf_counter()
     chosen = [c for c in cases() if (c.quick or not args.quick) and (args.only or "") in c.name]
