@@ -48,7 +48,7 @@ FIGURE_SCRIPTS = {
     "fig7_density": fig7_density,
     "fig8_live_budget": fig8_live_budget,
 }
-BENCH_RESULTS = ("chart", "density", "sampling", "planner", "live_budget", "encounters")
+BENCH_RESULTS = ("chart", "density", "sampling", "planner", "live_budget", "encounters", "busy_waters")
 
 
 def machine() -> dict:

@@ -520,6 +520,28 @@ def encounters_section(encounters: dict | None) -> str:
     return text + _table(header, _encounter_rows(encounters["cases"])) + "\n"
 
 
+def busy_waters_section(busy: dict | None) -> str:
+    text = "## Busy waters: planning against the number of targets in view\n\n"
+    if busy is None:
+        return (
+            text
+            + "**Not available in this run:** `busy_waters.json` (run `python bench/bench_busy_waters.py`).\n"
+        )
+    text += (
+        "From `busy_waters.json` (`bench/bench_busy_waters.py`): a head-on in open deep water (12 kn, R 400 m, "
+        "the target 3 nmi ahead) with N far-off targets added (8-14 nmi away, heading away, none at risk), "
+        f"a {busy['budget_s']:g} s budget, seeds {', '.join(map(str, busy['seeds']))}, the counts alternating "
+        "within each seed.\n\n"
+    )
+    rows = [[n, f"{c['median_iterations']:.0f}", f"{c['iterations_ratio_to_none']:.2f}",
+             f"{_ms(c['first_solution_s']['median'])} / {_ms(c['first_solution_s']['worst'])}" if c["first_solution_s"] else "none",
+             f"{_ms(c['planning_time_s']['median'])} / {_ms(c['planning_time_s']['worst'])}", ", ".join(c["statuses"])]
+            for n, c in busy["per_count"].items()]  # fmt: skip
+    header = ["far targets", "iterations (median)", "ratio to none", "first solution median / worst",
+              "planning time median / worst", "statuses"]  # fmt: skip
+    return text + _table(header, rows) + "\n"
+
+
 def _kde_accuracy(methods: dict) -> str:
     """Error against the exact KDE: of the full grid at chosen nodes, and of each method on a subset."""
     full, subset = methods.get("accuracy_all_positions"), methods.get("accuracy_subset")
@@ -672,13 +694,14 @@ def write_results(path: Path, report: dict, bench: dict) -> None:
         planner_section(figures["fig6_planner"]),
         live_budget_section(figures["fig8_live_budget"]),
         encounters_section(bench.get("encounters")),
+        busy_waters_section(bench.get("busy_waters")),
         kde_section(figures["fig7_density"]),
         comparison_section(report),
         not_reproduced(figures["fig3_densities"]),
     ]
     seconds = ", ".join(f"{name} {t:.0f} s" for name, t in report["seconds"].items())
     benches = {"chart": None, "density": "total_s", "sampling": "total_s", "planner": "wall_time_s",
-               "live_budget": "wall_time_s", "encounters": "wall_time_s"}  # fmt: skip
+               "live_budget": "wall_time_s", "encounters": "wall_time_s", "busy_waters": "wall_time_s"}  # fmt: skip
     bench_s = ", ".join(
         f"{name} {bench[name][key]:.0f} s"
         if bench.get(name) and key in bench[name]

@@ -375,13 +375,26 @@ def _with_preferences(validator: MotionValidator, reaction: Curves, preferred_cp
                       min_alteration_rad: float) -> MotionValidator:  # fmt: skip
     """The validator asking also for the preferred passing distance and the first alteration. The
     distance is asked only of the targets the reaction straight keeps it from (checked as the search
-    checks every motion): what the ship cannot keep now is not asked of it."""
-    preferred = np.zeros(len(validator.targets))
-    for j in range(len(preferred)):
-        alone = np.where(np.arange(len(preferred)) == j, preferred_cpa_m, 0.0)
-        if dataclasses.replace(validator, preferred_cpa_m=alone).track_valid(reaction):
-            preferred[j] = preferred_cpa_m
+    checks every motion): what the ship cannot keep now is not asked of it. Only the targets that can
+    come within reach of the reaction straight are tried one by one (a harbour has dozens in view)."""
+    preferred = np.full(len(validator.targets), preferred_cpa_m)
+    if not dataclasses.replace(validator, preferred_cpa_m=preferred).track_valid(reaction):
+        for j in np.flatnonzero(_within_reach(validator, reaction, preferred_cpa_m)):
+            alone = np.where(np.arange(len(preferred)) == j, preferred_cpa_m, 0.0)
+            preferred[j] = preferred_cpa_m * dataclasses.replace(
+                validator, preferred_cpa_m=alone
+            ).track_valid(reaction)
     return dataclasses.replace(validator, preferred_cpa_m=preferred, min_alteration_rad=min_alteration_rad)
+
+
+def _within_reach(validator: MotionValidator, reaction: Curves, preferred_cpa_m: float) -> np.ndarray:
+    """True for each target whose zone, held to at least the preferred distance, the ship can reach
+    along the reaction straight: nearer than its length, the target's run meanwhile and the zone's
+    largest semi-axis."""
+    targets, length = validator.target_set, float(reaction.length.sum())
+    run = np.linalg.norm(targets.velocity, axis=1) * length / validator.speed
+    reach = length + run + np.maximum(validator.semi_axes.max(axis=1), preferred_cpa_m)
+    return np.linalg.norm(targets.position - validator.own_ship.position, axis=1) <= reach
 
 
 def _whole_track_stop(stop: Callable[[int, float], bool] | None, reaction_cost: float,

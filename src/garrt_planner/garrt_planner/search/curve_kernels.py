@@ -243,6 +243,42 @@ def _chord_bad(ax, ay, bx, by, basis, semi, j) -> tuple[bool, float, float, floa
 
 
 @njit(cache=True)
+def _beyond_reach(start, ta, tb, reach, position, velocity, semi) -> bool:
+    """Whether a target's zone (within its largest semi-axis of its centre) stays beyond `reach` of
+    `start` while its centre moves from its place at ta to its place at tb."""
+    px, py = position[0] + ta * velocity[0] - start[0], position[1] + ta * velocity[1] - start[1]
+    dx, dy = (tb - ta) * velocity[0], (tb - ta) * velocity[1]
+    dd = dx * dx + dy * dy
+    s = min(max(-(px * dx + py * dy) / dd, 0.0), 1.0) if dd > 0.0 else 0.0
+    nearest = math.hypot(px + s * dx, py + s * dy)
+    return nearest > reach + max(max(semi[0], semi[1]), max(semi[2], semi[3]))
+
+
+@njit(cache=True)
+def _chord_clear(start, end, t0, t1, positions, velocities, basis, semi_axes, rules, j) -> bool:
+    """Whether one chord, sailed from `start` at t0 to `end` at t1, keeps out of target j's zone and
+    off the forbidden parts of its body axes."""
+    ax = start[0] - positions[j, 0] - t0 * velocities[j, 0]
+    ay = start[1] - positions[j, 1] - t0 * velocities[j, 1]
+    bx = end[0] - start[0] - (t1 - t0) * velocities[j, 0]
+    by = end[1] - start[1] - (t1 - t0) * velocities[j, 1]
+    inside, a0, a1, b0, b1 = _chord_bad(ax, ay, bx, by, basis, semi_axes, j)
+    if inside:
+        return False
+    for r in range(len(rules)):
+        if int(rules[r, 0]) != j:
+            continue
+        a_cross, b_cross = (a0, b0) if rules[r, 1] == 0.0 else (a1, b1)
+        a_other, b_other = (a1, b1) if rules[r, 1] == 0.0 else (a0, b0)
+        if b_cross == 0.0:
+            continue
+        s = -a_cross / b_cross
+        if 0.0 <= s <= 1.0 and rules[r, 2] <= a_other + s * b_other <= rules[r, 3]:
+            return False
+    return True
+
+
+@njit(cache=True)
 def chords_clear(
     starts: np.ndarray, ends: np.ndarray, t0: np.ndarray, t1: np.ndarray, positions: np.ndarray,
     velocities: np.ndarray, basis: np.ndarray, semi_axes: np.ndarray, rules: np.ndarray, per_motion: int,
@@ -254,28 +290,21 @@ def chords_clear(
     forbidden part. rules (r, 4): target index, axis crossed (0: beam line, 1: track line), and the
     forbidden [from, to] of the other body coordinate there."""
     out = np.ones(len(starts) // per_motion, dtype=np.bool_)
-    for c in range(len(starts)):
-        motion = c // per_motion
-        if not out[motion]:
-            continue
+    ruled = np.zeros(len(positions), dtype=np.bool_)
+    for r in range(len(rules)):
+        ruled[int(rules[r, 0])] = True
+    for motion in range(len(out)):
+        first, last = motion * per_motion, (motion + 1) * per_motion
+        reach = 0.0  # no point of the motion lies farther than its polyline's length from its start
+        for c in range(first, last):
+            reach += math.hypot(ends[c, 0] - starts[c, 0], ends[c, 1] - starts[c, 1])
         for j in range(len(positions)):
-            ax = starts[c, 0] - positions[j, 0] - t0[c] * velocities[j, 0]
-            ay = starts[c, 1] - positions[j, 1] - t0[c] * velocities[j, 1]
-            bx = ends[c, 0] - starts[c, 0] - (t1[c] - t0[c]) * velocities[j, 0]
-            by = ends[c, 1] - starts[c, 1] - (t1[c] - t0[c]) * velocities[j, 1]
-            inside, a0, a1, b0, b1 = _chord_bad(ax, ay, bx, by, basis, semi_axes, j)
-            if inside:
-                out[motion] = False
-                break
-            for r in range(len(rules)):
-                if int(rules[r, 0]) != j:
-                    continue
-                a_cross, b_cross = (a0, b0) if rules[r, 1] == 0.0 else (a1, b1)
-                a_other, b_other = (a1, b1) if rules[r, 1] == 0.0 else (a0, b0)
-                if b_cross == 0.0:
-                    continue
-                s = -a_cross / b_cross
-                if 0.0 <= s <= 1.0 and rules[r, 2] <= a_other + s * b_other <= rules[r, 3]:
+            if not ruled[j] and _beyond_reach(starts[first], t0[first], t1[last - 1], reach, positions[j],
+                                              velocities[j], semi_axes[j]):  # fmt: skip
+                continue
+            for c in range(first, last):
+                if not _chord_clear(starts[c], ends[c], t0[c], t1[c], positions, velocities, basis,
+                                    semi_axes, rules, j):  # fmt: skip
                     out[motion] = False
                     break
             if not out[motion]:

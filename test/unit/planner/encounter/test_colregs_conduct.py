@@ -25,8 +25,9 @@ from garrt_planner.encounter.colregs import (
     starboard_preferred,
 )
 from garrt_planner.encounter.kinematics import OwnShip, Vessel
-from garrt_planner.planning.planner import plan
+from garrt_planner.planning.planner import _with_preferences, plan
 from garrt_planner.planning.problem import Status
+from garrt_planner.planning.setup import reaction_straight
 from garrt_planner.search.motion_validator import MotionValidator
 
 OPEN = NavigableArea.from_geometry(
@@ -367,3 +368,16 @@ def test_a_route_that_bends_into_a_stand_on_targets_zone_is_acted_on():
     assert result.status == Status.SUCCESS and result.encounter == Encounter.STAND_ON_MAY_ACT, result.message
     positions, times = sailed(result, OWN.speed)
     assert _outside_zone(positions, times, crossing)
+
+
+def test_the_preferred_distance_is_asked_only_of_targets_the_reaction_straight_keeps_it_from():
+    """A vessel lying still 700 m ahead is nearer than the preferred 926 m already: not asked of her.
+    One 4 km off to starboard, and a hundred 15 km off, keep it: asked of them."""
+    near = Vessel(0.0, 700.0, 0.0, 0.0, 100.0, 1)
+    far = [Vessel(4000.0, 2000.0, 0.0, 3.0, 100.0, 2)] + [
+        Vessel(15000.0 * math.sin(b), 15000.0 * math.cos(b), b, 5.0, 100.0, 10 + i)
+        for i, b in enumerate(np.linspace(0.0, 2.0 * math.pi, 100, endpoint=False))
+    ]
+    validator = MotionValidator(OPEN, OWN, [near, *far])
+    asked = _with_preferences(validator, reaction_straight(OWN), 926.0, 0.0).preferred_cpa_m
+    assert asked[0] == 0.0 and np.all(asked[1:] == 926.0)

@@ -13,7 +13,7 @@ import shapely
 from planner_fixtures import FRAME
 
 from garrt_enc.area.navigable_area import NavigableArea
-from garrt_planner.encounter.kinematics import OwnShip
+from garrt_planner.encounter.kinematics import OwnShip, Vessel
 from garrt_planner.search.motion_validator import CHORD_ERROR_M, MotionValidator, ShipMotion
 from garrt_planner.search.steering import Curves
 
@@ -112,3 +112,22 @@ def test_a_motion_padded_in_its_batch_repeats_its_points_exactly():
     for i in range(len(straight_on)):
         alone = motion.sampled(straight_on.select(np.array([i]))).points[0]
         assert np.array_equal(_without_repeats(batch.points[i]), _without_repeats(alone))
+
+
+def test_a_target_is_checked_wherever_the_motion_can_reach_it():
+    """The check skips a target only when its zone stays beyond the motion's reach. A 1.2 km straight
+    north ends 300 m short of a vessel lying still 1.5 km ahead, inside her 400 m half-length; a fast
+    target starting 3.2 km away meets the motion's end: both are entries, and a target that stays
+    5 km off all the while is clear."""
+    water = NavigableArea.from_geometry(shapely.box(-9000.0, -9000.0, 9000.0, 9000.0), FRAME, draught_m=9.0)
+    own = OwnShip(0.0, 0.0, 0.0, 6.0, 100.0, 0, 5.0, RADIUS, beam_m=10.0)
+    straight = ShipMotion(RADIUS).to_points(np.zeros((1, 2)), np.zeros(1), np.array([[0.0, 1200.0]]))
+    meets_end = 3000.0 / (1200.0 / own.speed)  # [m/s] from 3 km east to the motion's end at its end time
+    cases = {
+        "lying still ahead": (Vessel(0.0, 1500.0, 0.0, 0.0, 100.0, 1), False),
+        "coming to the motion's end": (Vessel(3000.0, 1200.0, 1.5 * math.pi, meets_end, 100.0, 2), False),
+        "staying off": (Vessel(5000.0, 1200.0, 0.5 * math.pi, 5.0, 100.0, 3), True),
+    }
+    for name, (target, clear) in cases.items():
+        validator = MotionValidator(water, own, [target], cross_track_allowance_m=0.0)
+        assert bool(validator.clear_of_targets(straight, np.zeros(1))[0]) == clear, name
