@@ -152,3 +152,16 @@ def test_update_before_any_route_and_bad_lookahead() -> None:
         LosController(100.0).update(0.0, 0.0)
     with pytest.raises(ValueError):
         LosController(0.0)
+
+
+def test_a_first_or_last_leg_gives_its_one_turn_all_of_its_length():
+    """A 120 deg turn at R 300 m wheels over R tan 60 deg = 519.6 m before the corner. A first leg of
+    600 m and a last leg of 700 m have no turn at their other end: the full 519.6 m fits. A middle leg
+    of 800 m between two such turns gives each half of it, 400 m."""
+    radius = 300.0
+    wheel_over = radius * math.tan(math.radians(60.0))
+    one_turn = np.array([[0.0, 0.0], [600.0, 0.0], [600.0 - 350.0, 700.0 * math.sin(math.radians(120.0))]])
+    assert wheel_over_radii(one_turn, radius)[1] == pytest.approx(wheel_over)
+    two_turns = np.array([[0.0, 0.0], [2000.0, 0.0], [2000.0 - 400.0, 800.0 * math.sin(math.radians(120.0))],
+                          [2000.0 - 400.0 + 2000.0, 800.0 * math.sin(math.radians(120.0))]])  # fmt: skip
+    assert wheel_over_radii(two_turns, radius)[1:3] == pytest.approx([400.0, 400.0])

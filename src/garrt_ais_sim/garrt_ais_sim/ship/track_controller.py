@@ -72,7 +72,8 @@ def as_waypoints(waypoints: Iterable) -> list[Waypoint]:
 
 def wheel_over_radii(points: np.ndarray, turning_radius: float) -> np.ndarray:
     """Acceptance radii R tan(|dchi| / 2) for a polyline of (north, east) points sailed at this turning
-    radius; where a leg is too short for the turns at both ends, each gets half of it."""
+    radius; where a leg is too short for the turns at both ends, each gets half of it (the first and the
+    last leg have a turn at one end only: it may take all of it)."""
     points = np.asarray(points, float).reshape(-1, 2)
     radii = np.zeros(len(points))
     if len(points) < 3:
@@ -80,9 +81,11 @@ def wheel_over_radii(points: np.ndarray, turning_radius: float) -> np.ndarray:
     legs = np.diff(points, axis=0)
     courses = np.arctan2(legs[:, 1], legs[:, 0])
     change = np.abs((np.diff(courses) + math.pi) % (2.0 * math.pi) - math.pi)
-    lengths = np.hypot(*legs.T)
+    shares = np.full(len(legs), 0.5)
+    shares[[0, -1]] = 1.0
+    room = np.hypot(*legs.T) * shares
     radii[1:-1] = np.minimum(turning_radius * np.tan(np.minimum(change, math.pi - 1e-6) / 2.0),
-                             0.5 * np.minimum(lengths[:-1], lengths[1:]))  # fmt: skip
+                             np.minimum(room[:-1], room[1:]))  # fmt: skip
     return radii
 
 
