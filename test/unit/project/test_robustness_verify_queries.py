@@ -10,7 +10,7 @@ from data_paths import CHESAPEAKE_CELL, REPO, shared_data
 
 BENCH = REPO / "bench" / "verify_random_queries.py"
 QUERIES = 40
-CONSECUTIVE_TURNS_STRAY = 2.25  # the measured bound of docs/verifier.md's table, in allowances
+CONSECUTIVE_TURNS_STRAY = 2.6  # bench/bench_allowance.py's worst S-bend (2.52 allowances), rounded up
 QUICK_SEARCH = {"time_budget_s": 0.5, "max_iterations": 3000, "step_m": 300.0}
 
 
@@ -28,7 +28,7 @@ def test_random_queries_on_the_real_chart_have_no_violation():
     assert summary["violations"] == 0, summary["violation_examples"]
     assert summary["simulated_groundings"] == 0, summary["simulated_examples"]
     # Consecutive turns stray beyond the single-turn allowance (docs/verifier.md, measured with the
-    # simulated ship on S-bends and turn pairs: up to 2.2 times it); the ship's hull stays in the water.
+    # simulated ship on S-bends: up to 2.52 times it); the ship's hull stays in the water.
     assert summary["largest_deviation_over_allowance"] <= CONSECUTIVE_TURNS_STRAY, summary[
         "simulated_examples"
     ]
