@@ -40,7 +40,7 @@ from garrt_planner.planning.planner import plan  # noqa: E402
 from garrt_planner.planning.problem import PlannerParameters, PlanningProblem  # noqa: E402
 from garrt_planner.planning.setup import plan_validator  # noqa: E402
 from garrt_planner.search.exact_shortest_path import shortest_path  # noqa: E402
-from garrt_planner.search.rrt_star import SearchParameters  # noqa: E402
+from garrt_planner.search.search_types import SearchParameters  # noqa: E402
 
 CELL = (
     Path(os.environ.get("GARRT_SHARED_DATA", REPO.parent / "shared" / "data")) / "enc/US4MD81M/US4MD81M.000"

@@ -45,7 +45,7 @@ from garrt_planner.encounter.kinematics import OwnShip, Vessel  # noqa: E402
 from garrt_planner.planning.planner import plan  # noqa: E402
 from garrt_planner.planning.problem import PlannerParameters, PlanningProblem, Status  # noqa: E402
 from garrt_planner.planning.track import fillet_track, track_corners  # noqa: E402
-from garrt_planner.search.rrt_star import SearchParameters  # noqa: E402
+from garrt_planner.search.search_types import SearchParameters  # noqa: E402
 from garrt_planner.verification.check import check_simulated, verify_waypoints  # noqa: E402
 from garrt_planner.verification.ship import ship_from_record, target_from_record  # noqa: E402
 

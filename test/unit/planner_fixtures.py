@@ -12,7 +12,7 @@ from garrt_enc.local_frame import LocalFrame
 from garrt_planner.density.grid import DensityGrid
 from garrt_planner.encounter.kinematics import OwnShip, Vessel
 from garrt_planner.planning.problem import PlannerParameters, PlanningProblem
-from garrt_planner.search.rrt_star import SearchParameters
+from garrt_planner.search.search_types import SearchParameters
 from garrt_planner.verification.check import TrackCheck, check_simulated, verify_waypoints
 from garrt_planner.verification.rules import RuleParameters
 from garrt_planner.verification.ship import ship_from_record, target_from_record

@@ -21,7 +21,7 @@ from garrt_planner.encounter.target_tracks import DEFAULT_TIMEOUT_S
 from garrt_planner.planning.problem import SAMPLERS, PlannerParameters
 from garrt_planner.planning.replan_policy import ReplanParameters
 from garrt_planner.planning.supervisor import SupervisorParameters
-from garrt_planner.search.rrt_star import SearchParameters
+from garrt_planner.search.search_types import SearchParameters
 
 PLANNER = PlannerParameters()
 SEARCH = PLANNER.search

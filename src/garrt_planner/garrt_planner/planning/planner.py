@@ -50,7 +50,8 @@ from garrt_planner.planning.track import fillet_track
 from garrt_planner.planning.waypoints import make_waypoints
 from garrt_planner.search.motion_validator import MotionValidator
 from garrt_planner.search.objective import Objective, grounding_aware_objective
-from garrt_planner.search.rrt_star import Root, RRTStar, SearchResult, TreePath
+from garrt_planner.search.rrt_star import RRTStar
+from garrt_planner.search.search_types import Root, SearchResult, TreePath
 from garrt_planner.search.shortcut import path_cost, shorten
 from garrt_planner.search.steering import Curves
 

@@ -20,7 +20,7 @@ from garrt_planner.encounter.kinematics import OwnShip, Vessel
 from garrt_planner.planning.waypoints import Waypoint
 from garrt_planner.search.motion_validator import lateral_margin
 from garrt_planner.search.objective import DensityField
-from garrt_planner.search.rrt_star import SearchParameters, SearchResult
+from garrt_planner.search.search_types import SearchParameters, SearchResult
 from garrt_planner.search.steering import Curves
 
 

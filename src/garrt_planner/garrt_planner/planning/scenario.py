@@ -26,7 +26,7 @@ from garrt_enc.units import KNOT_M_S
 from garrt_planner.density.params import default_sog_range_kn, density_defaults
 from garrt_planner.encounter.kinematics import OwnShip, Vessel
 from garrt_planner.planning.problem import PlannerParameters, PlanningProblem
-from garrt_planner.search.rrt_star import SearchParameters
+from garrt_planner.search.search_types import SearchParameters
 
 if TYPE_CHECKING:
     from garrt_enc.chart.reader import ChartData

@@ -26,8 +26,8 @@ from garrt_planner.search.cache import IdentityCache
 from garrt_planner.search.guide import MESH_EDGE_M, guide, shortest_guide, window
 from garrt_planner.search.motion_validator import MotionValidator
 from garrt_planner.search.objective import Objective
-from garrt_planner.search.rrt_star import Root
 from garrt_planner.search.samplers import DensitySampler, InformedSampler
+from garrt_planner.search.search_types import Root
 from garrt_planner.search.steering import Curves, turn_then_straight
 
 

@@ -24,7 +24,6 @@ from __future__ import annotations
 import math
 import time
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -32,6 +31,7 @@ from garrt_planner.search.motion_validator import Motions, MotionValidator
 from garrt_planner.search.nearest import NodeGrid
 from garrt_planner.search.objective import Objective
 from garrt_planner.search.samplers import Ellipse, InformedSampler
+from garrt_planner.search.search_types import Root, SearchParameters, SearchResult, TreePath
 from garrt_planner.search.steering import Curves, bearing, straights
 
 BRUTE_FORCE_NODES = 256  # below this many nodes a numpy scan beats the grid's rings
@@ -56,51 +56,6 @@ GUIDE_BACKTRACKS = 20
 def rrt_star_gamma(area_m2: float) -> float:
     """Karaman & Frazzoli (2011) bound for d = 2: gamma > 2 (1 + 1/d)^(1/d) (mu(X_free) / zeta_d)^(1/d)."""
     return 2.0 * math.sqrt(1.5) * math.sqrt(area_m2 / math.pi) * 1.0001
-
-
-@dataclass(frozen=True)
-class SearchParameters:
-    step_m: float = 300.0
-    time_budget_s: float | None = 1.0
-    max_iterations: int | None = 20000
-    seed: int = 1
-    goal_bias: float = 0.05
-    gamma_m: float | None = None  # None: rrt_star_gamma(navigable area)
-    informed: bool = True
-    batch_size: int = 256
-
-
-@dataclass(frozen=True)
-class Root:
-    """The state the tree grows from: where the ship is free to turn, and how far it has sailed to get there."""
-
-    position: np.ndarray  # [east, north]
-    course: float
-    length_m: float = 0.0  # sailed from the own ship's position at t = 0
-
-
-@dataclass(frozen=True)
-class TreePath:
-    """A path of the tree: its states and the curves between them (curve i from state i to i + 1)."""
-
-    positions: np.ndarray  # (k, 2) [east, north], the root first, the goal last
-    courses: np.ndarray  # (k,) course at each state
-    curves: Curves  # k - 1 curves
-    start_length_m: float = 0.0  # sailed before the root
-
-
-@dataclass
-class SearchResult:
-    path: TreePath | None  # None when the goal was not reached
-    cost: float
-    iterations: int
-    nodes: int
-    planning_time_s: float
-    first_solution_s: float | None
-    trace: list[tuple[float, float]] = field(default_factory=list)  # (seconds, best cost) at each improvement
-    tree_positions: np.ndarray | None = None
-    tree_parents: np.ndarray | None = None
-    relaxed: int = 0  # how many of the run's relaxations were taken
 
 
 def _rows(point: np.ndarray, k: int) -> np.ndarray:

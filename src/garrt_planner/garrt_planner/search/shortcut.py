@@ -14,7 +14,7 @@ import numpy as np
 
 from garrt_planner.search.motion_validator import MotionValidator
 from garrt_planner.search.objective import Objective
-from garrt_planner.search.rrt_star import TreePath
+from garrt_planner.search.search_types import TreePath
 from garrt_planner.search.steering import Curves
 
 COST_TOLERANCE = 1e-9

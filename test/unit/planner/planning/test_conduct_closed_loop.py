@@ -14,7 +14,7 @@ from garrt_enc.area.navigable_area import NavigableArea
 from garrt_planner.encounter.kinematics import OwnShip, Vessel
 from garrt_planner.planning.encounter_sim import EncounterSetup, SimTarget, on_collision_course, simulate
 from garrt_planner.planning.problem import PlannerParameters
-from garrt_planner.search.rrt_star import SearchParameters
+from garrt_planner.search.search_types import SearchParameters
 
 OPEN_WATER = NavigableArea.from_geometry(shapely.box(-20_000.0, -20_000.0, 20_000.0, 20_000.0), FRAME, 9.0)
 OWN = OwnShip(0.0, 0.0, 0.0, 6.0, 150.0, 0, 8.0, 400.0)  # northbound at 6 m/s

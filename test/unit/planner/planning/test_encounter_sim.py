@@ -28,7 +28,7 @@ from garrt_planner.planning.encounter_sim import (
     target_outcome,
 )
 from garrt_planner.planning.problem import PlannerParameters
-from garrt_planner.search.rrt_star import SearchParameters
+from garrt_planner.search.search_types import SearchParameters
 
 OPEN_WATER = NavigableArea.from_geometry(shapely.box(-20_000.0, -20_000.0, 20_000.0, 20_000.0), FRAME, 9.0)
 SPEED = 6.0  # m/s

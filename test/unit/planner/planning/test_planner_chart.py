@@ -14,7 +14,7 @@ from planner_fixtures import verified
 from garrt_planner.encounter.kinematics import OwnShip, Vessel
 from garrt_planner.planning.planner import plan
 from garrt_planner.planning.problem import PlannerParameters, PlanningProblem, Status
-from garrt_planner.search.rrt_star import SearchParameters
+from garrt_planner.search.search_types import SearchParameters
 
 GEOFILTER = (-76.50, 38.60, -76.38, 38.84)
 

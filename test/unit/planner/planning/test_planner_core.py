@@ -180,8 +180,9 @@ def test_target_on_top_of_own_ship_gives_no_path(area):
 
 
 def _search(area, own, goal, objective=None, **search_params):
-    from garrt_planner.search.rrt_star import RRTStar, SearchParameters
+    from garrt_planner.search.rrt_star import RRTStar
     from garrt_planner.search.samplers import InformedSampler
+    from garrt_planner.search.search_types import SearchParameters
 
     objective = objective or grounding_aware_objective(0.0, 1.0, None)
     return RRTStar(MotionValidator(area, own), objective, InformedSampler(area.triangulation_sampler(), area),

@@ -28,7 +28,7 @@ from garrt_planner.planning.supervisor import (
     independent_copy,
     what_if_problem,
 )
-from garrt_planner.search.rrt_star import SearchParameters
+from garrt_planner.search.search_types import SearchParameters
 
 AREA = channel_area(island=False)  # 2 km wide, 12 km long, north-south
 ROUTE = np.array([[1000.0, 0.0], [1000.0, 11900.0]])

@@ -99,7 +99,8 @@ def test_the_whole_area_mesh_is_made_only_when_it_fits_the_deadline():
 
 
 def test_every_motion_of_an_adopted_guide_is_valid_and_its_costs_are_the_objective_s():
-    from garrt_planner.search.rrt_star import RRTStar, SearchParameters
+    from garrt_planner.search.rrt_star import RRTStar
+    from garrt_planner.search.search_types import SearchParameters
 
     area = zigzag_area()
     own = _ship(200.0, 150.0, 0.0)
@@ -125,7 +126,8 @@ def test_a_guide_the_ship_cannot_sail_to_the_goal_leaves_the_tree_as_it_was():
     """Head-on on one line: the straight guide runs through the target's comfort zone (the ships meet
     about 3.4 km north, on the line), so no motion along it reaches the goal and the nodes it added
     are taken out again, of the tree, its children lists and its nearest-node grid."""
-    from garrt_planner.search.rrt_star import RRTStar, SearchParameters
+    from garrt_planner.search.rrt_star import RRTStar
+    from garrt_planner.search.search_types import SearchParameters
 
     area = channel_area(island=False)
     own, goal = own_ship(1000.0, 300.0, 0.0, 12.0), (1000.0, 11900.0)
@@ -146,7 +148,8 @@ def test_a_bend_too_tight_beside_the_goal_is_cut_by_a_motion_straight_to_the_goa
     the corner, so following the guide to its end costs a loop; the island blocks the motion from
     the root straight to the goal, so a node along the guide, past the island, must turn for the
     goal. The adopted path costs at most the guide's length (3,650 m) plus the guide's slack."""
-    from garrt_planner.search.rrt_star import GUIDE_COST_SLACK, RRTStar, SearchParameters
+    from garrt_planner.search.rrt_star import GUIDE_COST_SLACK, RRTStar
+    from garrt_planner.search.search_types import SearchParameters
 
     water = shapely.box(0.0, 0.0, 6000.0, 6000.0).difference(shapely.box(940.0, 1500.0, 1300.0, 2500.0))
     area = NavigableArea.from_geometry(water, FRAME, draught_m=9.0)
