@@ -20,6 +20,8 @@ import numpy as np
 
 from garrt_planner.search.motion_validator import Motions
 
+COST_TOLERANCE = 1e-9  # costs closer than this are the same cost
+
 
 class DensityField(Protocol):
     """What the density term needs of a grid (garrt_planner.density.grid.DensityGrid provides it):

@@ -27,42 +27,26 @@ from collections.abc import Callable, Sequence
 
 import numpy as np
 
+from garrt_planner.search.guide_sailing import GUIDE_BACKTRACKS, ViaPoints
 from garrt_planner.search.motion_validator import Motions, MotionValidator
 from garrt_planner.search.nearest import NodeGrid
-from garrt_planner.search.objective import Objective
+from garrt_planner.search.objective import COST_TOLERANCE, Objective
 from garrt_planner.search.samplers import Ellipse, InformedSampler
 from garrt_planner.search.search_types import Root, SearchParameters, SearchResult, TreePath
-from garrt_planner.search.steering import Curves, bearing, straights
+from garrt_planner.search.steering import Curves, point_rows
 
 BRUTE_FORCE_NODES = 256  # below this many nodes a numpy scan beats the grid's rings
 NEAREST_RINGS = 1  # grid rings searched before falling back to a full scan
 # A new node this many steps from the goal tries a direct motion to it: a turn onto the goal needs
 # room that nodes within one step rarely have.
 GOAL_REACH_STEPS = 3.0
-COST_TOLERANCE = 1e-9
 # nodes the tree's arrays hold before they grow (a large iteration cap is not allocated up front)
 INITIAL_CAPACITY = 20000
-# Sailing a guide (adopt_guide): via points at most GUIDE_SPACING_STEPS steps apart along it, each
-# on the guide's course over GUIDE_COURSE_STEPS steps either side; one motion reaches at most
-# GUIDE_REACH_STEPS steps along the guide, or the goal from anywhere, and may cost GUIDE_COST_SLACK
-# more than the part it replaces.
-GUIDE_SPACING_STEPS = 1.0 / 3.0
-GUIDE_COURSE_STEPS = 0.5
-GUIDE_REACH_STEPS = 3.0
-GUIDE_COST_SLACK = 0.02
-GUIDE_BACKTRACKS = 20
 
 
 def rrt_star_gamma(area_m2: float) -> float:
     """Karaman & Frazzoli (2011) bound for d = 2: gamma > 2 (1 + 1/d)^(1/d) (mu(X_free) / zeta_d)^(1/d)."""
     return 2.0 * math.sqrt(1.5) * math.sqrt(area_m2 / math.pi) * 1.0001
-
-
-def _rows(point: np.ndarray, k: int) -> np.ndarray:
-    """k copies of a point as a (k, 2) array (cheaper than np.broadcast_to on small arrays)."""
-    out = np.empty((k, 2))
-    out[:] = point
-    return out
 
 
 class RRTStar:
@@ -219,7 +203,7 @@ class RRTStar:
             to_goal = self.objective.lower_bound(float(np.hypot(*(self.goal - point))))
             if (base + self.objective.lower_bound(dist)).min() + to_goal >= self.best_cost:
                 return -1  # no better path can pass here
-        motions = self.motion.to_points(starts, self.course[candidates], _rows(point, len(candidates)))
+        motions = self.motion.to_points(starts, self.course[candidates], point_rows(point, len(candidates)))
         low, high = self.objective.motion_bounds(motions)
         best_high = float(np.min(base + high))
         if not math.isfinite(best_high):  # no candidate reaches the point
@@ -273,7 +257,7 @@ class RRTStar:
     def _motions_to_near(self, new: int, near: np.ndarray) -> Motions:
         """Motions from the new node to each near node: onto a node's own course when it has children."""
         k = len(near)
-        start, course = _rows(self.pos[new], k), np.full(k, self.course[new])
+        start, course = point_rows(self.pos[new], k), np.full(k, self.course[new])
         leaves = np.array([not self.children[j] for j in near])
         to_point = self.motion.to_points(start, course, self.pos[near]).curves
         to_state = self.motion.to_states(start, course, self.pos[near], self.course[near]).curves
@@ -322,50 +306,6 @@ class RRTStar:
         self.length[moved] += shift
 
     # --- guides -------------------------------------------------------------------------------
-    def _via_points(self, guide: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-        """Points along a guide (its corners kept), their arc lengths, the guide's course at each and
-        the guide's cost from its start to each."""
-        spacing = GUIDE_SPACING_STEPS * self.params.step_m
-        legs = np.hypot(*np.diff(guide, axis=0).T)
-        parts = np.maximum(1, np.ceil(legs / spacing)).astype(int)
-        fractions = np.concatenate([np.arange(k) / k for k in parts])
-        leg = np.repeat(np.arange(len(legs)), parts)
-        via = np.vstack([guide[leg] + fractions[:, None] * (guide[leg + 1] - guide[leg]), guide[-1:]])
-        along = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(via, axis=0).T))])
-        window = GUIDE_COURSE_STEPS * self.params.step_m
-        behind = np.column_stack([np.interp(along - window, along, via[:, k]) for k in range(2)])
-        ahead = np.column_stack([np.interp(along + window, along, via[:, k]) for k in range(2)])
-        courses = bearing(ahead - behind)
-        costs = self.objective.motion_costs(self.motion.sampled(straights(via[:-1], via[1:])))
-        return via, along, courses, np.concatenate([[0.0], np.cumsum(costs)])
-
-    def _guide_options(self, node: int, at: int, via: np.ndarray, along: np.ndarray, courses: np.ndarray,
-                       cost_along: np.ndarray) -> list[tuple[int, Motions, int, float]]:  # fmt: skip
-        """The valid motions from a node at via point `at` to the via points within reach and to the
-        goal, best first:
-        those within the slack of the guide's cost, farthest first, then the others by their excess
-        over it; each as (via index, motions, the motion's index in them, its cost)."""
-        reach = int(np.searchsorted(along, along[at] + GUIDE_REACH_STEPS * self.params.step_m, side="right"))
-        ahead = np.arange(at + 1, min(max(reach, at + 2), len(via)))
-        if ahead[-1] != len(via) - 1:  # the goal from anywhere: a bend near it may be too tight to follow
-            ahead = np.append(ahead, len(via) - 1)
-        k = len(ahead)
-        start, course = _rows(self.pos[node], k), np.full(k, self.course[node])
-        onto = self.motion.to_states(start, course, via[ahead], courses[ahead]).curves
-        free = self.motion.to_points(start, course, via[ahead]).curves  # arriving on any course
-        exists = np.flatnonzero(np.isfinite(np.concatenate([onto.length, free.length])))
-        if not len(exists):
-            return []
-        motions = self.motion.sampled(Curves.joined([onto, free]).select(exists))
-        target = np.concatenate([ahead, ahead])[exists]
-        cost = self.objective.motion_costs(motions)
-        ok = self.validator.valid(motions, np.full(len(exists), self.length[node] / self.speed))
-        excess = cost - (cost_along[target] - cost_along[at]) * (1.0 + GUIDE_COST_SLACK)
-        within = excess <= COST_TOLERANCE
-        # within the slack first, farthest first and then cheapest; the others by their excess
-        order = np.lexsort((np.where(within, cost, excess), np.where(within, -target, 0), ~within))
-        return [(int(target[i]), motions, int(i), float(cost[i])) for i in order if ok[i]]
-
     def adopt_guide(self, guide: np.ndarray, deadline: float | None = None) -> int:
         """Sail a guide polyline (from the root's position to the goal) as motions of the ship and add
         them to the tree: from the root, each time the farthest via point that one valid motion
@@ -374,13 +314,15 @@ class RRTStar:
         the way) it backs up and tries the next-best motion of the node before, at most
         GUIDE_BACKTRACKS times. A guide that does not reach the goal leaves the tree as it was: its
         nodes would be a dead end that draws the samples' nearest nodes. Returns the nodes added."""
-        via, along, courses, cost_along = self._via_points(np.asarray(guide, float))
-        last, before, backtracks = len(via) - 1, self.n, 0
+        via = ViaPoints(np.asarray(guide, float), self.params.step_m, self.motion, self.objective)
+        last, before, backtracks = len(via.points) - 1, self.n, 0
         stack: list[tuple[int, int, list | None]] = [(0, 0, None)]  # (node, via index, options left)
         while stack and (deadline is None or time.perf_counter() < deadline):
             node, at, options = stack[-1]
             if options is None:
-                options = self._guide_options(node, at, via, along, courses, cost_along)
+                options = via.options(
+                    at, self.pos[node], self.course[node], self.length[node] / self.speed, self.validator
+                )
                 stack[-1] = (node, at, options)
             if not options:
                 stack.pop()
@@ -392,8 +334,8 @@ class RRTStar:
             if at == last:
                 self._reach_goal(node, motions, k, cost)
                 return self.n - before
-            new = self._add(via[at], node, motions, k, cost)
-            self.grid.insert(new, via[at][0], via[at][1])
+            new = self._add(via.points[at], node, motions, k, cost)
+            self.grid.insert(new, via.points[at][0], via.points[at][1])
             stack.append((new, at, None))
         self._remove_from(before)
         return 0

@@ -13,11 +13,9 @@ import time
 import numpy as np
 
 from garrt_planner.search.motion_validator import MotionValidator
-from garrt_planner.search.objective import Objective
+from garrt_planner.search.objective import COST_TOLERANCE, Objective
 from garrt_planner.search.search_types import TreePath
 from garrt_planner.search.steering import Curves
-
-COST_TOLERANCE = 1e-9
 
 
 def path_cost(curves: Curves, validator: MotionValidator, objective: Objective) -> float:

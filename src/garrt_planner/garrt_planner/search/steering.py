@@ -32,6 +32,13 @@ def bearing(vectors: np.ndarray) -> np.ndarray:
     return np.arctan2(vectors[..., 0], vectors[..., 1])
 
 
+def point_rows(point: np.ndarray, k: int) -> np.ndarray:
+    """k copies of a point as a (k, 2) array (cheaper than np.broadcast_to on small arrays)."""
+    out = np.empty((k, 2))
+    out[:] = point
+    return out
+
+
 def max_chord_angle(radius: float, chord_error_m: float) -> float:
     """The largest turned angle of a chord whose sagitta R (1 - cos(a / 2)) is at most chord_error_m."""
     if radius <= chord_error_m:

@@ -148,7 +148,8 @@ def test_a_bend_too_tight_beside_the_goal_is_cut_by_a_motion_straight_to_the_goa
     the corner, so following the guide to its end costs a loop; the island blocks the motion from
     the root straight to the goal, so a node along the guide, past the island, must turn for the
     goal. The adopted path costs at most the guide's length (3,650 m) plus the guide's slack."""
-    from garrt_planner.search.rrt_star import GUIDE_COST_SLACK, RRTStar
+    from garrt_planner.search.guide_sailing import GUIDE_COST_SLACK
+    from garrt_planner.search.rrt_star import RRTStar
     from garrt_planner.search.search_types import SearchParameters
 
     water = shapely.box(0.0, 0.0, 6000.0, 6000.0).difference(shapely.box(940.0, 1500.0, 1300.0, 2500.0))
