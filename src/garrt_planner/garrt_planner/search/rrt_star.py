@@ -29,14 +29,12 @@ import numpy as np
 
 from garrt_planner.search.guide_sailing import GUIDE_BACKTRACKS, ViaPoints
 from garrt_planner.search.motion_validator import Motions, MotionValidator
-from garrt_planner.search.nearest import NodeGrid
+from garrt_planner.search.nearest import GridNeighbours, Neighbours
 from garrt_planner.search.objective import COST_TOLERANCE, Objective
 from garrt_planner.search.samplers import Ellipse, InformedSampler
 from garrt_planner.search.search_types import Root, SearchParameters, SearchResult, TreePath
 from garrt_planner.search.steering import Curves, point_rows
 
-BRUTE_FORCE_NODES = 256  # below this many nodes a numpy scan beats the grid's rings
-NEAREST_RINGS = 1  # grid rings searched before falling back to a full scan
 # A new node this many steps from the goal tries a direct motion to it: a turn onto the goal needs
 # room that nodes within one step rarely have.
 GOAL_REACH_STEPS = 3.0
@@ -80,8 +78,7 @@ class RRTStar:
         self.children: list[list[int]] = []
         self.n = 0
         self.goal_index = -1
-        self.grid = NodeGrid(params.step_m)
-        self._block: tuple = (None, -1, None, None)  # (point, nodes, indices, squared distances)
+        self.neighbours: Neighbours = GridNeighbours(params.step_m, lambda: self.pos[: self.n])
         self._add_root(root.course)
         self.best_cost = math.inf
         self._batch: np.ndarray = np.zeros((0, 2))
@@ -102,7 +99,7 @@ class RRTStar:
         self.pos[0], self.course[0], self.length[0] = self.start, course, self.root_length
         self.children.append([])
         self.n = 1
-        self.grid.insert(0, self.start[0], self.start[1])  # the root is a candidate parent like any node
+        self.neighbours.add(0, self.start)  # the root is a candidate parent like any node
 
     def _add(self, point: np.ndarray, parent: int, motions: Motions, k: int, edge_cost: float) -> int:
         if self.n == len(self.pos):
@@ -142,45 +139,9 @@ class RRTStar:
         return self.goal if self._goal_draws[i] and self.goal_index < 0 else self._batch[i]
 
     # --- queries ------------------------------------------------------------------------------
-    def _nearest(self, p: np.ndarray) -> int:
-        if self.n > BRUTE_FORCE_NODES:
-            ix, iy = self.grid.key(p[0], p[1])
-            candidates: list[int] = self.grid.ring(ix, iy, 0)
-            for k in range(1, NEAREST_RINGS + 1):
-                candidates += self.grid.ring(ix, iy, k)
-                if candidates:
-                    idx = np.array(candidates)
-                    d = self.pos[idx] - p
-                    d *= d
-                    d2 = d[:, 0] + d[:, 1]
-                    if k == 1:  # the 3 x 3 block of p: Near reuses it when p is not moved
-                        self._block = (p, self.n, idx, d2)
-                    j = int(d2.argmin())
-                    if d2[j] <= (k * self.grid.cell) ** 2:
-                        return int(idx[j])
-        d = self.pos[: self.n] - p
-        d *= d
-        d2 = d[:, 0] + d[:, 1]
-        if self.goal_index >= 0:
-            d2[self.goal_index] = math.inf
-        return int(d2.argmin())
-
-    def _near(self, p: np.ndarray, radius: float) -> np.ndarray:
-        point, n, idx, d2 = self._block
-        if not (p is point and n == self.n):
-            idx = np.array(self.grid.block(p[0], p[1]), dtype=np.int64)
-            if not len(idx):
-                return idx
-            d = self.pos[idx] - p
-            d *= d
-            d2 = d[:, 0] + d[:, 1]
-        return idx[d2 <= radius * radius]
-
     def _radius(self) -> float:
-        n = self.n
-        return (
-            min(self.gamma * math.sqrt(math.log(n) / n), self.params.step_m) if n > 1 else self.params.step_m
-        )
+        n, step = self.n, self.params.step_m
+        return min(self.gamma * math.sqrt(math.log(n) / n), step) if n > 1 else step
 
     # --- costs and feasibility of candidate motions ---------------------------------------------
     def _costs(
@@ -335,7 +296,7 @@ class RRTStar:
                 self._reach_goal(node, motions, k, cost)
                 return self.n - before
             new = self._add(via.points[at], node, motions, k, cost)
-            self.grid.insert(new, via.points[at][0], via.points[at][1])
+            self.neighbours.add(new, via.points[at])
             stack.append((new, at, None))
         self._remove_from(before)
         return 0
@@ -343,7 +304,7 @@ class RRTStar:
     def _remove_from(self, first: int) -> None:
         """Remove the nodes from index `first` on (all added after it, none of them the goal)."""
         for i in range(first, self.n):
-            self.grid.remove(i, self.pos[i, 0], self.pos[i, 1])
+            self.neighbours.remove(i, self.pos[i])
             parent = int(self.parent[i])
             if parent < first:
                 self.children[parent].remove(i)
@@ -381,7 +342,7 @@ class RRTStar:
         to_goal = float(np.hypot(*(new_point - self.goal)))
         if to_goal <= 1e-9 and self.goal_index >= 0:
             return -1
-        near = self._near(new_point, self._radius())  # the grid never holds the goal node
+        near = self.neighbours.near(new_point, self._radius())  # never the goal node: it is not added
         candidates = near if nearest in near.tolist() else np.append(near, nearest)  # list: no ufunc call
         new = self._insert_best(new_point, candidates)
         if new < 0:
@@ -389,12 +350,14 @@ class RRTStar:
         if to_goal <= 1e-9:
             self.goal_index = new
             return new
-        self.grid.insert(new, new_point[0], new_point[1])
+        self.neighbours.add(new, new_point)
         if self.goal_index >= 0 and to_goal <= self._radius():
             near = np.append(near, self.goal_index)
         self._rewire(new, near)
         if self.goal_index < 0 and to_goal <= GOAL_REACH_STEPS * step:
-            self.goal_index = self._insert_best(self.goal, np.union1d(self._near(self.goal, step), [new]))
+            self.goal_index = self._insert_best(
+                self.goal, np.union1d(self.neighbours.near(self.goal, step), [new])
+            )
         return new
 
     def _note_best(self, t_start: float, trace: list[tuple[float, float]]) -> None:
@@ -445,7 +408,7 @@ class RRTStar:
                     self._adopt_guides(guides, deadline, t_start, trace)
             iterations += 1
             sample = self._next_sample()
-            new = self._extend(sample, self._nearest(sample))
+            new = self._extend(sample, self.neighbours.nearest(sample, self.goal_index))
             # a goal-biased sample is followed step by step while the way is free (RRT-Connect's
             # greedy extension); every step is a regular RRT* insertion with BestParent and ReWire
             while sample is self.goal and new >= 0 and self.goal_index < 0 and time.perf_counter() < deadline:

@@ -210,17 +210,21 @@ def test_nearest_and_near_queries_match_a_brute_force_scan(area):
                      grounding_aware_objective(1.0, 1.0, lane_density(area, 1000.0)), max_iterations=2500, seed=3)  # fmt: skip
     search.run()
     assert search.n > 600  # well past the brute-force size, so the grid answers
-    in_grid = np.array(sorted(i for cell in search.grid.cells.values() for i in cell))
+    in_grid = np.array(sorted(i for cell in search.neighbours.grid.cells.values() for i in cell))
     rng = np.random.default_rng(5)
     for p in np.column_stack([rng.uniform(0.0, 2000.0, 300), rng.uniform(0.0, 12000.0, 300)]):
         d2 = ((search.pos[: search.n] - p) ** 2).sum(axis=1)
         if search.goal_index >= 0:
             d2[search.goal_index] = np.inf
-        assert d2[search._nearest(p)] == d2.min()
+        assert d2[search.neighbours.nearest(p, search.goal_index)] == d2.min()
         radius = search._radius()
         expected = in_grid[d2[in_grid] <= radius * radius]
-        np.testing.assert_array_equal(np.sort(search._near(p, radius)), expected)  # the reused block
-        np.testing.assert_array_equal(np.sort(search._near(p.copy(), radius)), expected)  # a new walk
+        np.testing.assert_array_equal(
+            np.sort(search.neighbours.near(p, radius)), expected
+        )  # the reused block
+        np.testing.assert_array_equal(
+            np.sort(search.neighbours.near(p.copy(), radius)), expected
+        )  # a new walk
 
 
 def test_a_rewire_never_raises_a_nodes_cost_and_stored_costs_match_the_motions():

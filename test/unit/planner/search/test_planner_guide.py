@@ -137,7 +137,7 @@ def test_a_guide_the_ship_cannot_sail_to_the_goal_leaves_the_tree_as_it_was():
                      SearchParameters(time_budget_s=None, max_iterations=300, seed=5))  # fmt: skip
     assert search.adopt_guide(np.array([own.position, goal])) == 0
     assert search.n == 1 and search.goal_index < 0 and search.children == [[]]
-    assert [i for cell in search.grid.cells.values() for i in cell] == [0]
+    assert [i for cell in search.neighbours.grid.cells.values() for i in cell] == [0]
     result = search.run()  # the search goes on from the root alone
     assert result.path is not None and validator.track_valid(result.path.curves)
 
