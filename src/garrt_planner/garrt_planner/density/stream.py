@@ -18,17 +18,12 @@ with a report) and each piece's distinct MMSI of positions waiting for a draught
 
 from __future__ import annotations
 
-import threading
 import time
 import zlib
-from collections import deque
 from collections.abc import Callable, Iterable, Iterator, Sequence
-from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
 from functools import cached_property
 from pathlib import Path
-from queue import Full, Queue
-from typing import TypeVar
 
 import numpy as np
 
@@ -54,13 +49,12 @@ from garrt_planner.density.grid import DensityGrid, inputs_key
 from garrt_planner.density.params import DensityParams
 from garrt_planner.density.progress import ReadProgress
 from garrt_planner.density.projection import RegionProjection, region_projection
+from garrt_planner.density.read_ahead import in_order, prefetched
 
 DENSITY_FIELDS = ("mmsi", "t", "sog", "lat", "lon", "draught")  # what the density reads of each position
-READERS = 2  # pieces read at once by one process (the machines have 2 cores and more)
 PLOT_SAMPLE = 200_000  # positions kept (a uniform random sample) for the figure's first panel
 KEPT_NAMES = ("input", "in_region", "in_speed_range", "unknown_draught_excluded", "draught_at_least_min")
 _INPUT, _REGION, _SPEED, _UNKNOWN, _KEPT = range(5)
-T = TypeVar("T")
 
 
 @dataclass
@@ -184,61 +178,6 @@ class PieceResult:
 
 
 Advance = Callable[[AisPiece, int, int], None]  # (piece, input bytes, rows) more done
-
-
-def prefetched(items: Iterator[T], depth: int = 2) -> Iterator[T]:
-    """The items of an iterator, produced up to `depth` ahead by a background thread.
-
-    pyarrow parses a CSV chunk without the interpreter lock, so the next block is read while this
-    one is binned. An error in the producer is raised here; closing this generator stops it.
-    """
-    queue: Queue = Queue(depth)
-    stop = threading.Event()
-    done = object()
-
-    def produce() -> None:
-        try:
-            for item in items:
-                while not stop.is_set():
-                    try:
-                        queue.put((item, None), timeout=0.1)
-                        break
-                    except Full:
-                        continue
-                if stop.is_set():
-                    return
-        except BaseException as error:  # handed to the consumer
-            queue.put((done, error))
-            return
-        queue.put((done, None))
-
-    thread = threading.Thread(target=produce, daemon=True)
-    thread.start()
-    try:
-        while True:
-            item, error = queue.get()
-            if error is not None:
-                raise error
-            if item is done:
-                return
-            yield item
-    finally:
-        stop.set()
-
-
-def in_order(read: Callable[[AisPiece], T], pieces: Sequence[AisPiece]) -> Iterator[tuple[AisPiece, T]]:
-    """(piece, read(piece)) in the pieces' order, READERS pieces read at a time on threads: one
-    piece's block building and binning hold the interpreter while the other's are parsed."""
-    with ThreadPoolExecutor(READERS) as pool:
-        running: deque = deque()
-        for piece in pieces:
-            running.append((piece, pool.submit(read, piece)))
-            if len(running) >= READERS:
-                done, future = running.popleft()
-                yield done, future.result()
-        while running:
-            done, future = running.popleft()
-            yield done, future.result()
 
 
 def _blocks(piece: AisPiece, plan: BinningPlan) -> Iterator[AisFileData]:
@@ -381,7 +320,7 @@ def build_density_grids(
     plan = BinningPlan.of(variants, sample_size)
     bar = ReadProgress(pieces, "reading", progress)
     total, waiting = PartialDensity.empty(plan), []
-    try:  # summed as read: memory holds READERS + 1 pieces' counts besides the total
+    try:  # summed as read: memory holds read_ahead.READERS + 1 pieces' counts besides the total
         for piece, result in in_order(lambda piece: first_pass(piece, plan, bar.advance), pieces):
             total.merge(result.density, sample_size)
             waiting.append(result.waiting)
