@@ -7,7 +7,6 @@ relative to the scenario file; `chart: {synthetic: strait}` selects the embedded
 
 from __future__ import annotations
 
-import difflib
 import math
 from dataclasses import dataclass
 from pathlib import Path
@@ -26,6 +25,7 @@ from garrt_enc.units import KNOT_M_S
 from garrt_planner.density.params import default_sog_range_kn, density_defaults
 from garrt_planner.encounter.kinematics import OwnShip, Vessel
 from garrt_planner.planning.problem import PlannerParameters, PlanningProblem
+from garrt_planner.planning.yaml_checks import POINT, check_keys, closest, point, section
 from garrt_planner.search.search_types import SearchParameters
 
 if TYPE_CHECKING:
@@ -56,7 +56,6 @@ _TARGET = {
     "route": ("points", False),  # the target sails through these {lat, lon} instead of holding course
     "nav_status": ("int", False),  # the ITU-R M.1371 navigational status it reports (default 0, under way)
 }
-_POINT = {"lat": ("number", True), "lon": ("number", True)}
 _SCHEMA: dict[str, dict[str, tuple[str, bool]]] = {
     "chart": {
         "cells": ("paths", False),
@@ -78,7 +77,7 @@ _SCHEMA: dict[str, dict[str, tuple[str, bool]]] = {
         "sog_kn": ("range", False),
     },
     "own_ship": _OWN_SHIP,
-    "goal": _POINT,
+    "goal": POINT,
     "planner": {
         "w1": ("number", False),
         "w2": ("number", False),
@@ -155,68 +154,6 @@ class Scenario:
     planner: dict[str, Any]
 
 
-def _closest(key: str, valid) -> str:
-    match = difflib.get_close_matches(key, sorted(valid), n=1, cutoff=0.0)
-    return f"; did you mean '{match[0]}'?" if match else ""
-
-
-def _check_keys(mapping: Any, allowed, required, where: str, file: Path) -> None:
-    if not isinstance(mapping, dict):
-        raise InputError(f"{file}: '{where}' must be a mapping, got {type(mapping).__name__}")
-    for key in mapping:
-        if key not in allowed:
-            name = str(key) if str(key).isprintable() else repr(key)  # the message stays on one line
-            raise InputError(f"{file}: unknown key '{where}.{name}'{_closest(str(key), allowed)}")
-    for key in required:
-        if key not in mapping:
-            raise InputError(f"{file}: missing key '{where}.{key}'")
-
-
-def _number(value: Any, where: str, file: Path) -> float:
-    if isinstance(value, bool) or not isinstance(value, int | float) or not math.isfinite(value):
-        raise InputError(f"{file}: '{where}' must be a finite number, got {value!r}")
-    return float(value)
-
-
-def _value(kind: str, value: Any, where: str, file: Path) -> Any:
-    if kind == "number":
-        return _number(value, where, file)
-    if kind == "int":
-        if isinstance(value, bool) or not isinstance(value, int):
-            raise InputError(f"{file}: '{where}' must be an integer, got {value!r}")
-        return value
-    if kind == "str":
-        if not isinstance(value, str):
-            raise InputError(f"{file}: '{where}' must be a string, got {value!r}")
-        return value
-    if kind == "bool":
-        if not isinstance(value, bool):
-            raise InputError(f"{file}: '{where}' must be true or false, got {value!r}")
-        return value
-    if kind == "path":
-        return _value("paths", [value], where, file)[0]
-    if kind == "paths":
-        if not isinstance(value, list) or not value or not all(isinstance(v, str) for v in value):
-            raise InputError(f"{file}: '{where}' must be a non-empty list of file paths, got {value!r}")
-        return [(file.parent / v).resolve() if not Path(v).is_absolute() else Path(v) for v in value]
-    if kind == "points":
-        if not isinstance(value, list) or not value:
-            raise InputError(f"{file}: '{where}' must be a non-empty list of {{lat, lon}}, got {value!r}")
-        return tuple(_point(p, f"{where}[{i}]", file) for i, p in enumerate(value))
-    if kind in ("box", "range"):
-        size = 4 if kind == "box" else 2
-        if not isinstance(value, list) or len(value) != size:
-            raise InputError(f"{file}: '{where}' must be a list of {size} numbers, got {value!r}")
-        return tuple(_number(v, f"{where}[{i}]", file) for i, v in enumerate(value))
-    raise AssertionError(kind)
-
-
-def _section(raw: Any, schema: dict, where: str, file: Path) -> dict:
-    """A mapping checked against its schema, values converted."""
-    _check_keys(raw, schema, [k for k, (_, req) in schema.items() if req], where, file)
-    return {key: _value(schema[key][0], value, f"{where}.{key}", file) for key, value in raw.items()}
-
-
 def _vessel(values: dict, where: str, file: Path, own: bool) -> GeoVessel:
     if not -90.0 <= values["lat"] <= 90.0 or not -180.0 <= values["lon"] <= 180.0:
         raise InputError(f"{file}: '{where}' position out of range: lat {values['lat']}, lon {values['lon']}")
@@ -242,13 +179,6 @@ def _vessel(values: dict, where: str, file: Path, own: bool) -> GeoVessel:
     return GeoVessel(**values)
 
 
-def _point(values: Any, where: str, file: Path) -> tuple[float, float]:
-    checked = _section(values, _POINT, where, file)
-    if not (-90.0 <= checked["lat"] <= 90.0 and -180.0 <= checked["lon"] <= 180.0):
-        raise InputError(f"{file}: '{where}' out of range: {checked}")
-    return checked["lat"], checked["lon"]
-
-
 def load_scenario(path: str | Path) -> Scenario:
     """Read and check a scenario file; InputError names the file and the key at fault."""
     file = Path(path)
@@ -261,31 +191,31 @@ def load_scenario(path: str | Path) -> Scenario:
         where = f" at line {mark.line + 1}, column {mark.column + 1}" if mark else ""
         problem = getattr(error, "problem", None) or str(error).splitlines()[0]
         raise InputError(f"{file}: not valid YAML{where}: {problem}") from error
-    _check_keys(data, _TOP, _REQUIRED_TOP, "scenario", file)
-    chart = {**CHART_DEFAULTS, **_section(data["chart"], _SCHEMA["chart"], "chart", file)}
+    check_keys(data, _TOP, _REQUIRED_TOP, "scenario", file)
+    chart = {**CHART_DEFAULTS, **section(data["chart"], _SCHEMA["chart"], "chart", file)}
     if ("cells" in chart) == ("synthetic" in chart):
         raise InputError(f"{file}: 'chart' needs exactly one of 'cells' or 'synthetic'")
     if chart.get("synthetic") not in (None, *SYNTHETIC_CHARTS):
         raise InputError(
-            f"{file}: unknown 'chart.synthetic' {chart['synthetic']!r}{_closest(chart['synthetic'], SYNTHETIC_CHARTS)}"
+            f"{file}: unknown 'chart.synthetic' {chart['synthetic']!r}{closest(chart['synthetic'], SYNTHETIC_CHARTS)}"
         )
     density = None
     if data.get("density") is not None:
-        density = {**DENSITY_DEFAULTS, **_section(data["density"], _SCHEMA["density"], "density", file)}
+        density = {**DENSITY_DEFAULTS, **section(data["density"], _SCHEMA["density"], "density", file)}
         if ("ais" in density) == ("grid" in density):
             raise InputError(f"{file}: 'density' needs exactly one of 'ais' or 'grid'")
-    own = _vessel(_section(data["own_ship"], _OWN_SHIP, "own_ship", file), "own_ship", file, own=True)
+    own = _vessel(section(data["own_ship"], _OWN_SHIP, "own_ship", file), "own_ship", file, own=True)
     targets_raw = data.get("targets") or []
     if not isinstance(targets_raw, list):
         raise InputError(f"{file}: 'targets' must be a list, got {type(targets_raw).__name__}")
     targets = [
-        _vessel(_section(t, _TARGET, f"targets[{i}]", file), f"targets[{i}]", file, own=False)
+        _vessel(section(t, _TARGET, f"targets[{i}]", file), f"targets[{i}]", file, own=False)
         for i, t in enumerate(targets_raw)
     ]
     route_raw = data.get("nominal_route") or []
     if not isinstance(route_raw, list):
         raise InputError(f"{file}: 'nominal_route' must be a list of {{lat, lon}}")
-    planner = {**PLANNER_DEFAULTS, **_section(data.get("planner") or {}, _SCHEMA["planner"], "planner", file)}
+    planner = {**PLANNER_DEFAULTS, **section(data.get("planner") or {}, _SCHEMA["planner"], "planner", file)}
     _check_planner(planner, file)
     name = data.get("name", file.stem)
     if not isinstance(name, str):
@@ -300,8 +230,8 @@ def load_scenario(path: str | Path) -> Scenario:
         chart=chart,
         density=density,
         own_ship=own,
-        goal=_point(data["goal"], "goal", file),
-        nominal_route=[_point(p, f"nominal_route[{i}]", file) for i, p in enumerate(route_raw)],
+        goal=point(data["goal"], "goal", file),
+        nominal_route=[point(p, f"nominal_route[{i}]", file) for i, p in enumerate(route_raw)],
         targets=targets,
         planner=planner,
     )
