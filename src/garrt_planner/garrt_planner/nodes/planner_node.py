@@ -15,8 +15,8 @@ service), the nominal route (`nominal_route` as nav_msgs/Path with `nominal_rout
 the `nominal_route_latlon` parameter).
 
 The decisions (when and towards what to plan, the seed, the density class, late results) are the
-ROS-free `Supervisor`'s; this node translates messages for it, runs its plans on a worker thread
-with a deadline and publishes: `waypoints` (WaypointSequence), `plan` (nav_msgs/Path, the same
+ROS-free `Supervisor`'s; this node translates messages for it (planner_subscriptions.py), runs its
+plans on a worker thread with a deadline and publishes: `waypoints` (WaypointSequence), `plan` (nav_msgs/Path, the same
 waypoints' track, its turns as sailed), `planner/markers`, /diagnostics. What-if planning: the `compute_evasive_path` action
 (feedback and cancel) and the `plan_path` service (what_if.py).
 
@@ -35,41 +35,26 @@ import time
 from concurrent.futures import Future, ThreadPoolExecutor
 
 import numpy as np
-from nav_msgs.msg import Path
 from rclpy.callback_groups import MutuallyExclusiveCallbackGroup
 from rclpy.lifecycle import LifecycleNode, LifecycleState, TransitionCallbackReturn
 from rclpy.parameter import Parameter
-from rclpy.qos import QoSProfile, ReliabilityPolicy
 from std_msgs.msg import Header
 from visualization_msgs.msg import MarkerArray
 
 from garrt_enc.area.navigable_area import NavigableArea
-from garrt_enc.nodes.area_message import from_message as area_from_message
 from garrt_enc.ros.parameters import check_values, declare_parameters, parameter_values
-from garrt_enc.ros.qos import LATCHED, LATCHED_GRIDS
 from garrt_enc.ros.runtime import run_node
 from garrt_enc.ros.status import NodeStatus
-from garrt_msgs.msg import AisReport, VesselState, VesselStateArray
-from garrt_msgs.msg import DensityGrid as DensityGridMsg
-from garrt_msgs.msg import NavigableArea as NavigableAreaMsg
+from garrt_msgs.msg import VesselState
 from garrt_msgs.srv import GetDensityGrid
-from garrt_planner.density.frame import in_frame
 from garrt_planner.encounter.kinematics import OwnShip
 from garrt_planner.encounter.target_tracks import TargetTracks
 from garrt_planner.nodes.clock_rate import ClockRate
-from garrt_planner.nodes.density_message import from_message as grid_from_message
-from garrt_planner.nodes.plan_message import own_ship_from_message, vessel_from_message
+from garrt_planner.nodes.plan_message import own_ship_from_message
 from garrt_planner.nodes.plan_outputs import PlanOutputs
-from garrt_planner.nodes.planner_inputs import (
-    AIS_REPORTS,
-    OWN_SHIP_STATE,
-    ROUTE_DURABILITY,
-    route_of_latlon,
-    route_of_path,
-    stamp_seconds,
-    vessel_from_ais,
-)
+from garrt_planner.nodes.planner_inputs import route_of_latlon
 from garrt_planner.nodes.planner_parameters import PARAMETERS, planner_parameters, supervisor_parameters
+from garrt_planner.nodes.planner_subscriptions import PlannerSubscriptions
 from garrt_planner.nodes.vessel_markers import vessel_markers
 from garrt_planner.nodes.what_if import WhatIfServer
 from garrt_planner.planning.planner import plan
@@ -103,7 +88,7 @@ def _logged(transition):
     return run
 
 
-class PlannerNode(LifecycleNode):
+class PlannerNode(PlannerSubscriptions, LifecycleNode):
     def __init__(self) -> None:
         super().__init__("planner_node")
         declare_parameters(self, PARAMETERS)
@@ -154,22 +139,7 @@ class PlannerNode(LifecycleNode):
     def on_activate(self, state: LifecycleState) -> TransitionCallbackReturn:
         result = super().on_activate(state)  # the publishers first: the timer may publish at once
         values = self._values
-        route_qos = QoSProfile(
-            depth=1,
-            reliability=ReliabilityPolicy.RELIABLE,
-            durability=ROUTE_DURABILITY[values["nominal_route_durability"]],
-        )
-        self._subscriptions_held = [
-            self.create_subscription(VesselState, "own_ship/state", self._on_own_ship, OWN_SHIP_STATE),
-            self.create_subscription(VesselStateArray, "targets", self._on_targets, 10),
-            self.create_subscription(AisReport, "ais/reports", self._on_ais, AIS_REPORTS),
-            self.create_subscription(NavigableAreaMsg, "navigable_area", self._on_area, LATCHED),
-            self.create_subscription(
-                NavigableAreaMsg, "navigable_area/charted", self._on_charted_area, LATCHED
-            ),
-            self.create_subscription(DensityGridMsg, "density_grid", self._on_grid, LATCHED_GRIDS),
-            self.create_subscription(Path, "nominal_route", self._on_route, route_qos),
-        ]
+        self._subscriptions_held = self._subscribe(values["nominal_route_durability"])
         client = self.create_client(GetDensityGrid, "get_density_grid")
         with self._lock:
             self._density_client = client
@@ -260,124 +230,6 @@ class PlannerNode(LifecycleNode):
 
     def _now_s(self) -> float:
         return self.get_clock().now().nanoseconds * 1e-9
-
-    # ---- inputs --------------------------------------------------------------------------------
-    def _stamp_s(self, stamp) -> float:
-        return stamp_seconds(stamp, self._now_s())
-
-    def _on_own_ship(self, msg: VesselState) -> None:
-        fields = (msg.north, msg.east, msg.course, msg.speed)
-        if not all(math.isfinite(v) for v in fields) or msg.speed < 0:
-            self._status.warn("ignored an own-ship state with a NaN, infinite or negative field")
-            return
-        if math.isnan(self._stamp_s(msg.header.stamp)):
-            self._status.warn("ignored an own-ship state stamped in the future")
-            return
-        with self._lock:
-            self._own_msg = msg
-
-    def _on_targets(self, msg: VesselStateArray) -> None:
-        time_s = self._stamp_s(msg.header.stamp)
-        with self._lock:
-            if self._tracks is None:
-                return
-            refusals = [self._tracks.update(vessel_from_message(state), time_s) for state in msg.vessels]
-        for refused in filter(None, refusals):
-            self.get_logger().warn(f"ignored target state: {refused}", throttle_duration_sec=5.0)
-
-    def _on_ais(self, msg: AisReport) -> None:
-        time_s = self._stamp_s(msg.header.stamp)
-        with self._lock:
-            if self._area is None or self._tracks is None or self._supervisor is None:
-                return  # without a chart there is no map frame
-            vessel = vessel_from_ais(msg, self._area.frame, self._supervisor.planner.colregs)
-            refused = None if vessel is None else self._tracks.update(vessel, time_s)
-        if refused:
-            self.get_logger().warn(f"ignored AIS report: {refused}", throttle_duration_sec=5.0)
-
-    def _area_from(self, msg: NavigableAreaMsg, what: str) -> NavigableArea | None:
-        try:
-            return area_from_message(msg)
-        except ValueError as error:
-            self._status.error(f"ignored a malformed {what}: {error}")
-            return None
-
-    def _on_charted_area(self, msg: NavigableAreaMsg) -> None:
-        """The fallback water: planned in only to bring the own ship out of water the navigable area's
-        rule calls too shallow (planner.PlanningProblem.charted_area)."""
-        area = self._area_from(msg, "charted-only area")
-        if area is not None:
-            with self._lock:
-                self._charted = (area, _stamp_key(msg.header.stamp))
-
-    def _on_area(self, msg: NavigableAreaMsg) -> None:
-        area = self._area_from(msg, "navigable area")
-        if area is None:
-            return
-        with self._lock:
-            self._area, self._area_stamp = area, _stamp_key(msg.header.stamp)
-            self._grids = self._grids_in_frame(area)
-            if self._supervisor is not None:
-                self._supervisor.replan_now()
-        self.get_logger().info(
-            f"navigable area for draught {area.draught_m:g} m: {area.area_m2 / 1e6:.1f} km2"
-        )
-
-    def _grids_in_frame(self, area) -> dict:
-        """The grids received so far, re-projected into a new chart's frame; those it cannot hold dropped."""
-        grids = {}
-        for draught, grid in self._grids.items():
-            try:
-                grids[draught] = in_frame(grid, area.frame)
-            except ValueError as error:
-                self._status.error(f"dropped the density grid of class {draught:g} m: {error}")
-        return grids
-
-    def _on_grid(self, msg: DensityGridMsg) -> None:
-        try:
-            grid = grid_from_message(msg)
-        except ValueError as error:
-            self._status.error(f"ignored a malformed density grid: {error}")
-            return
-        with self._lock:
-            if self._area is not None:
-                try:
-                    grid = in_frame(grid, self._area.frame)
-                except ValueError as error:  # a grid the chart's frame cannot hold
-                    self._status.error(f"ignored a density grid: {error}")
-                    return
-            self._grids[grid.min_draught_m] = grid
-
-    def _on_route(self, msg: Path) -> None:
-        points = route_of_path(msg)
-        if points is None:
-            self._status.warn("ignored a nominal route with fewer than 2 points or NaN")
-            return
-        with self._lock:
-            self._route_msg = points
-            if self._supervisor is not None:
-                self._supervisor.replan_now()
-
-    def _request_density(self, draught_m: float) -> None:
-        """Ask density_node for a grid (once at a time) when none has been received."""
-        with self._lock:
-            client = self._density_client
-            if (
-                not self._values["use_density_service"]
-                or self._density_request is not None
-                or client is None
-                or not client.service_is_ready()
-            ):
-                return
-            request = self._density_request = client.call_async(GetDensityGrid.Request(min_draught=draught_m))
-        request.add_done_callback(self._on_density_reply)
-
-    def _on_density_reply(self, future) -> None:
-        reply = future.result()
-        if reply is not None and reply.success:
-            self._on_grid(reply.grid)
-        with self._lock:
-            self._density_request = None
 
     # ---- assessing and planning ----------------------------------------------------------------
     def _picture(self) -> Picture:
@@ -497,10 +349,6 @@ class PlannerNode(LifecycleNode):
         if outputs is not None:
             outputs.status(report.status, report.message, frame_id)
         (self._status.error if report.status == Status.TIMEOUT else self._status.warn)(report.message)
-
-
-def _stamp_key(stamp) -> tuple[int, int]:
-    return (stamp.sec, stamp.nanosec)
 
 
 def main(args: list[str] | None = None) -> int:
