@@ -18,9 +18,10 @@ from garrt_enc.chart.under_keel import UNDER_KEEL_TERMS
 from garrt_enc.ros.parameters import ParameterSpec
 from garrt_planner.encounter.colregs import ColregsParameters
 from garrt_planner.encounter.target_tracks import DEFAULT_TIMEOUT_S
-from garrt_planner.planning.problem import SAMPLERS, PlannerParameters
+from garrt_planner.planning.problem import PlannerParameters
 from garrt_planner.planning.replan_policy import ReplanParameters
 from garrt_planner.planning.supervisor import SupervisorParameters
+from garrt_planner.search.samplers import SAMPLERS, sampler_choices
 from garrt_planner.search.search_types import SearchParameters
 
 PLANNER = PlannerParameters()
@@ -128,7 +129,7 @@ PARAMETERS = [
     ParameterSpec(
         "sampler",
         PLANNER.sampler,
-        "triangulation (the paper's) or rejection (the baseline)",
+        sampler_choices(),
         choices=tuple(SAMPLERS),
     ),
     ParameterSpec("guide", PLANNER.guide, "sail the navigation mesh's cheapest path into the tree first"),

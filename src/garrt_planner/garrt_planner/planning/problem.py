@@ -20,6 +20,7 @@ from garrt_planner.encounter.kinematics import OwnShip, Vessel
 from garrt_planner.planning.waypoints import Waypoint
 from garrt_planner.search.motion_validator import lateral_margin
 from garrt_planner.search.objective import DensityField
+from garrt_planner.search.samplers import SAMPLERS
 from garrt_planner.search.search_types import SearchParameters, SearchResult
 from garrt_planner.search.steering import Curves
 
@@ -40,10 +41,6 @@ class Status(IntEnum):
 
 
 CHARTED_DEPTHS_ONLY = "by the charted depths alone"  # how a plan out of too shallow water begins its message
-SAMPLERS = {
-    "triangulation": NavigableArea.triangulation_sampler,  # the paper's sampler
-    "rejection": NavigableArea.rejection_sampler,  # the paper's baseline
-}
 # A track controller does not sail its track exactly: plans keep this much more than the comfort zone.
 DEFAULT_DOMAIN_MARGIN_M = 50.0
 # The passing distance a master wants in open water, beyond the comfort zone: 0.5 nmi.
@@ -59,7 +56,7 @@ class PlannerParameters:
     w2: float = 1.0
     search: SearchParameters = SearchParameters()
     colregs: ColregsParameters = ColregsParameters()
-    sampler: str = "triangulation"  # a key of SAMPLERS
+    sampler: str = "triangulation"  # a key of search.samplers.SAMPLERS
     shortcut: bool = True  # line-of-sight shortening of the tree path
     guide: bool = True  # sail the navigation mesh's guide paths into the tree before sampling
     density_share: float = 0.5  # of the samples drawn in proportion to F (with a density term), in [0, 1]

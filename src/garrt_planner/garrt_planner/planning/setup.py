@@ -21,12 +21,12 @@ from garrt_planner.encounter.colregs import (
 )
 from garrt_planner.encounter.kinematics import OwnShip, Vessel, cpa_tcpa
 from garrt_planner.encounter.target_domain import grown_semi_axes, points_in_domains, semi_axes_of
-from garrt_planner.planning.problem import SAMPLERS, PlannerParameters, PlanningProblem
+from garrt_planner.planning.problem import PlannerParameters, PlanningProblem
 from garrt_planner.search.cache import IdentityCache
 from garrt_planner.search.guide import MESH_EDGE_M, guide, shortest_guide, window
 from garrt_planner.search.motion_validator import MotionValidator
 from garrt_planner.search.objective import Objective
-from garrt_planner.search.samplers import DensitySampler, InformedSampler
+from garrt_planner.search.samplers import SAMPLERS, DensitySampler, InformedSampler
 from garrt_planner.search.search_types import Root
 from garrt_planner.search.steering import Curves, turn_then_straight
 

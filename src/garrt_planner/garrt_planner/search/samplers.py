@@ -16,6 +16,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 from dataclasses import dataclass
+from typing import TypeVar
 
 import numpy as np
 import shapely
@@ -26,6 +27,33 @@ from garrt_enc.mesh.sampling import POINT_IN_WATER_TEST_S, Sampler, alias_table
 from garrt_planner.search.objective import DensityField
 
 MAX_DRAWS = 64  # batches drawn before settling for fewer samples (the ellipse holds the current path)
+S = TypeVar("S", bound=Callable[[NavigableArea], Sampler])
+
+# The uniform samplers of the water by the names the planner's `sampler` parameter takes, each a maker
+# of a Sampler from the navigable area. A new one is a class taking the area, in this module, under
+# @uniform_sampler("its name", "a few words on it").
+SAMPLERS: dict[str, Callable[[NavigableArea], Sampler]] = {}
+_NOTES: dict[str, str] = {}
+
+
+def uniform_sampler(name: str, note: str) -> Callable[[S], S]:
+    """Registers a maker of a uniform sampler of the water under the name the parameter gives."""
+
+    def register(make: S) -> S:
+        SAMPLERS[name], _NOTES[name] = make, note
+        return make
+
+    return register
+
+
+def sampler_choices() -> str:
+    """The registered samplers in words: "a (its note), b (...) or c (...)"."""
+    named = [f"{name} ({note})" for name, note in _NOTES.items()]
+    return " or ".join([", ".join(named[:-1]), named[-1]]) if len(named) > 1 else named[0]
+
+
+uniform_sampler("triangulation", "the paper's")(NavigableArea.triangulation_sampler)
+uniform_sampler("rejection", "the baseline")(NavigableArea.rejection_sampler)
 
 
 @dataclass(frozen=True)

@@ -26,6 +26,7 @@ from garrt_enc.area.navigable_area import NavigableArea
 from garrt_planner.density.grid import DensityGrid
 from garrt_planner.planning.planner import plan
 from garrt_planner.planning.problem import PlannerParameters, Status
+from garrt_planner.search import samplers
 from garrt_planner.search.cache import IdentityCache
 from garrt_planner.search.guide import MESH_EDGE_M, cheapest_guide, shortest_guide
 from garrt_planner.search.motion_validator import MotionValidator
@@ -224,6 +225,31 @@ def test_a_density_without_any_f_in_the_water_leaves_the_search_uniform():
     assert DensitySampler.over(empty, area.geometry) is None
     result = plan(problem(area, own_ship(), (1000.0, 11500.0), density=empty), params(iterations=300))
     assert result.status == Status.NO_RISK and result.waypoints
+
+
+def test_a_sampler_registered_by_its_name_is_one_the_planner_takes(monkeypatch):
+    """A new uniform sampler is one class under @uniform_sampler: the planner's parameters accept its
+    name, the node parameter describes it and the search is set up with it."""
+    monkeypatch.setitem(samplers.SAMPLERS, "wrapped", None)  # undone after the test
+    monkeypatch.setitem(samplers._NOTES, "wrapped", "")
+
+    @samplers.uniform_sampler("wrapped", "a test's")
+    class WrappedSampler:
+        made: list[WrappedSampler] = []
+
+        def __init__(self, area: NavigableArea) -> None:
+            self.base = area.triangulation_sampler()
+            self.seconds_per_sample = self.base.seconds_per_sample
+            self.made.append(self)
+
+        def sample(self, n: int, rng: np.random.Generator) -> np.ndarray:
+            return self.base.sample(n, rng)
+
+    assert samplers.sampler_choices().endswith(", rejection (the baseline) or wrapped (a test's)")
+    area = channel_area(width=2000.0, island=False)
+    result = plan(problem(area, own_ship(), (1000.0, 11500.0)),
+                  dataclasses.replace(params(iterations=300), sampler="wrapped"))  # fmt: skip
+    assert result.status == Status.NO_RISK and WrappedSampler.made
 
 
 def test_the_identity_cache_keeps_values_for_the_same_objects_only():
