@@ -185,6 +185,9 @@ def polylines(
     return points, lengths
 
 
+# The rule of DensityGrid.values_at, kept apart: it runs per sample inside the compiled integral (a
+# scipy call there costs a Python round trip a point), in float64 where map_coordinates works in the
+# grid's float32, so the two differ in the last bits.
 @njit(cache=True)
 def _bilinear(values, north0, east0, resolution, east, north):
     """F at a point: bilinear between cell centres, 0 outside the outermost ones."""
