@@ -1,5 +1,6 @@
 """Habits that keep the code healthy, checked: the ROS-free cores never import rclpy or a node
-module, and their public functions carry type hints."""
+module, and their public functions carry type hints; modules and functions stay short; no module
+imports itself through others."""
 
 from __future__ import annotations
 
@@ -126,3 +127,60 @@ def test_the_motion_validator_is_built_in_one_place():
             if isinstance(node, ast.Call) and getattr(node.func, "id", None) == "MotionValidator":
                 built.append(path.relative_to(SRC).as_posix())
     assert built == ["garrt_planner/garrt_planner/planning/setup.py"]
+
+
+MAX_MODULE_LINES = 450
+MAX_FUNCTION_LINES = 70
+
+
+@pytest.mark.parametrize("path", list(_modules()), ids=lambda p: p.relative_to(SRC).as_posix())
+def test_modules_and_functions_stay_short(path):
+    """A module longer than MAX_MODULE_LINES or a function longer than MAX_FUNCTION_LINES holds more
+    than one job: split it along its seam."""
+    text = path.read_text()
+    assert len(text.splitlines()) <= MAX_MODULE_LINES, f"{path.name}: {len(text.splitlines())} lines"
+    long = [
+        f"{node.name} ({node.end_lineno - node.lineno + 1} lines)"
+        for node in ast.walk(ast.parse(text))
+        if isinstance(node, ast.FunctionDef | ast.AsyncFunctionDef)
+        and node.end_lineno - node.lineno + 1 > MAX_FUNCTION_LINES
+    ]
+    assert not long, f"{path.name}: functions over {MAX_FUNCTION_LINES} lines: {long}"
+
+
+def _module_name(path: Path) -> str:
+    return ".".join(path.relative_to(SRC / path.relative_to(SRC).parts[0]).with_suffix("").parts)
+
+
+def _top_level_imports(path: Path, known: set[str]) -> set[str]:
+    """The package modules a module imports when it is loaded (not inside functions or TYPE_CHECKING)."""
+    names = set()
+    for node in ast.parse(path.read_text()).body:
+        if isinstance(node, ast.Import):
+            names.update(alias.name for alias in node.names)
+        elif isinstance(node, ast.ImportFrom) and node.module:
+            names.add(node.module)
+            names.update(f"{node.module}.{alias.name}" for alias in node.names)
+    return {name.removesuffix(".__init__") for name in names} & known
+
+
+def test_no_module_imports_itself_through_others():
+    """The import graph of the packages' modules (as loaded) has no circle."""
+    paths = {_module_name(p).removesuffix(".__init__"): p for p in _modules()}
+    graph = {name: _top_level_imports(path, set(paths)) - {name} for name, path in paths.items()}
+    done: set[str] = set()
+
+    def circle_from(name: str, stack: list[str]) -> list[str] | None:
+        if name in stack:
+            return stack[stack.index(name) :] + [name]
+        if name in done:
+            return None
+        for imported in sorted(graph[name]):
+            found = circle_from(imported, [*stack, name])
+            if found:
+                return found
+        done.add(name)
+        return None
+
+    circles = [c for c in (circle_from(name, []) for name in sorted(graph)) if c]
+    assert not circles, f"import circles: {circles[0]}"
