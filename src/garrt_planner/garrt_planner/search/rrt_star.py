@@ -24,90 +24,27 @@ from __future__ import annotations
 import math
 import time
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass, field
 
 import numpy as np
 
+from garrt_planner.search.guide_sailing import GUIDE_BACKTRACKS, ViaPoints
 from garrt_planner.search.motion_validator import Motions, MotionValidator
-from garrt_planner.search.nearest import NodeGrid
-from garrt_planner.search.objective import Objective
+from garrt_planner.search.nearest import GridNeighbours, Neighbours
+from garrt_planner.search.objective import COST_TOLERANCE, Objective
 from garrt_planner.search.samplers import Ellipse, InformedSampler
-from garrt_planner.search.steering import Curves, bearing, straights
+from garrt_planner.search.search_types import Root, SearchParameters, SearchResult, TreePath
+from garrt_planner.search.steering import Curves, point_rows
 
-BRUTE_FORCE_NODES = 256  # below this many nodes a numpy scan beats the grid's rings
-NEAREST_RINGS = 1  # grid rings searched before falling back to a full scan
 # A new node this many steps from the goal tries a direct motion to it: a turn onto the goal needs
 # room that nodes within one step rarely have.
 GOAL_REACH_STEPS = 3.0
-COST_TOLERANCE = 1e-9
 # nodes the tree's arrays hold before they grow (a large iteration cap is not allocated up front)
 INITIAL_CAPACITY = 20000
-# Sailing a guide (adopt_guide): via points at most GUIDE_SPACING_STEPS steps apart along it, each
-# on the guide's course over GUIDE_COURSE_STEPS steps either side; one motion reaches at most
-# GUIDE_REACH_STEPS steps along the guide, or the goal from anywhere, and may cost GUIDE_COST_SLACK
-# more than the part it replaces.
-GUIDE_SPACING_STEPS = 1.0 / 3.0
-GUIDE_COURSE_STEPS = 0.5
-GUIDE_REACH_STEPS = 3.0
-GUIDE_COST_SLACK = 0.02
-GUIDE_BACKTRACKS = 20
 
 
 def rrt_star_gamma(area_m2: float) -> float:
     """Karaman & Frazzoli (2011) bound for d = 2: gamma > 2 (1 + 1/d)^(1/d) (mu(X_free) / zeta_d)^(1/d)."""
     return 2.0 * math.sqrt(1.5) * math.sqrt(area_m2 / math.pi) * 1.0001
-
-
-@dataclass(frozen=True)
-class SearchParameters:
-    step_m: float = 300.0
-    time_budget_s: float | None = 1.0
-    max_iterations: int | None = 20000
-    seed: int = 1
-    goal_bias: float = 0.05
-    gamma_m: float | None = None  # None: rrt_star_gamma(navigable area)
-    informed: bool = True
-    batch_size: int = 256
-
-
-@dataclass(frozen=True)
-class Root:
-    """The state the tree grows from: where the ship is free to turn, and how far it has sailed to get there."""
-
-    position: np.ndarray  # [east, north]
-    course: float
-    length_m: float = 0.0  # sailed from the own ship's position at t = 0
-
-
-@dataclass(frozen=True)
-class TreePath:
-    """A path of the tree: its states and the curves between them (curve i from state i to i + 1)."""
-
-    positions: np.ndarray  # (k, 2) [east, north], the root first, the goal last
-    courses: np.ndarray  # (k,) course at each state
-    curves: Curves  # k - 1 curves
-    start_length_m: float = 0.0  # sailed before the root
-
-
-@dataclass
-class SearchResult:
-    path: TreePath | None  # None when the goal was not reached
-    cost: float
-    iterations: int
-    nodes: int
-    planning_time_s: float
-    first_solution_s: float | None
-    trace: list[tuple[float, float]] = field(default_factory=list)  # (seconds, best cost) at each improvement
-    tree_positions: np.ndarray | None = None
-    tree_parents: np.ndarray | None = None
-    relaxed: int = 0  # how many of the run's relaxations were taken
-
-
-def _rows(point: np.ndarray, k: int) -> np.ndarray:
-    """k copies of a point as a (k, 2) array (cheaper than np.broadcast_to on small arrays)."""
-    out = np.empty((k, 2))
-    out[:] = point
-    return out
 
 
 class RRTStar:
@@ -141,8 +78,7 @@ class RRTStar:
         self.children: list[list[int]] = []
         self.n = 0
         self.goal_index = -1
-        self.grid = NodeGrid(params.step_m)
-        self._block: tuple = (None, -1, None, None)  # (point, nodes, indices, squared distances)
+        self.neighbours: Neighbours = GridNeighbours(params.step_m, lambda: self.pos[: self.n])
         self._add_root(root.course)
         self.best_cost = math.inf
         self._batch: np.ndarray = np.zeros((0, 2))
@@ -163,7 +99,7 @@ class RRTStar:
         self.pos[0], self.course[0], self.length[0] = self.start, course, self.root_length
         self.children.append([])
         self.n = 1
-        self.grid.insert(0, self.start[0], self.start[1])  # the root is a candidate parent like any node
+        self.neighbours.add(0, self.start)  # the root is a candidate parent like any node
 
     def _add(self, point: np.ndarray, parent: int, motions: Motions, k: int, edge_cost: float) -> int:
         if self.n == len(self.pos):
@@ -203,45 +139,9 @@ class RRTStar:
         return self.goal if self._goal_draws[i] and self.goal_index < 0 else self._batch[i]
 
     # --- queries ------------------------------------------------------------------------------
-    def _nearest(self, p: np.ndarray) -> int:
-        if self.n > BRUTE_FORCE_NODES:
-            ix, iy = self.grid.key(p[0], p[1])
-            candidates: list[int] = self.grid.ring(ix, iy, 0)
-            for k in range(1, NEAREST_RINGS + 1):
-                candidates += self.grid.ring(ix, iy, k)
-                if candidates:
-                    idx = np.array(candidates)
-                    d = self.pos[idx] - p
-                    d *= d
-                    d2 = d[:, 0] + d[:, 1]
-                    if k == 1:  # the 3 x 3 block of p: Near reuses it when p is not moved
-                        self._block = (p, self.n, idx, d2)
-                    j = int(d2.argmin())
-                    if d2[j] <= (k * self.grid.cell) ** 2:
-                        return int(idx[j])
-        d = self.pos[: self.n] - p
-        d *= d
-        d2 = d[:, 0] + d[:, 1]
-        if self.goal_index >= 0:
-            d2[self.goal_index] = math.inf
-        return int(d2.argmin())
-
-    def _near(self, p: np.ndarray, radius: float) -> np.ndarray:
-        point, n, idx, d2 = self._block
-        if not (p is point and n == self.n):
-            idx = np.array(self.grid.block(p[0], p[1]), dtype=np.int64)
-            if not len(idx):
-                return idx
-            d = self.pos[idx] - p
-            d *= d
-            d2 = d[:, 0] + d[:, 1]
-        return idx[d2 <= radius * radius]
-
     def _radius(self) -> float:
-        n = self.n
-        return (
-            min(self.gamma * math.sqrt(math.log(n) / n), self.params.step_m) if n > 1 else self.params.step_m
-        )
+        n, step = self.n, self.params.step_m
+        return min(self.gamma * math.sqrt(math.log(n) / n), step) if n > 1 else step
 
     # --- costs and feasibility of candidate motions ---------------------------------------------
     def _costs(
@@ -264,7 +164,7 @@ class RRTStar:
             to_goal = self.objective.lower_bound(float(np.hypot(*(self.goal - point))))
             if (base + self.objective.lower_bound(dist)).min() + to_goal >= self.best_cost:
                 return -1  # no better path can pass here
-        motions = self.motion.to_points(starts, self.course[candidates], _rows(point, len(candidates)))
+        motions = self.motion.to_points(starts, self.course[candidates], point_rows(point, len(candidates)))
         low, high = self.objective.motion_bounds(motions)
         best_high = float(np.min(base + high))
         if not math.isfinite(best_high):  # no candidate reaches the point
@@ -318,7 +218,7 @@ class RRTStar:
     def _motions_to_near(self, new: int, near: np.ndarray) -> Motions:
         """Motions from the new node to each near node: onto a node's own course when it has children."""
         k = len(near)
-        start, course = _rows(self.pos[new], k), np.full(k, self.course[new])
+        start, course = point_rows(self.pos[new], k), np.full(k, self.course[new])
         leaves = np.array([not self.children[j] for j in near])
         to_point = self.motion.to_points(start, course, self.pos[near]).curves
         to_state = self.motion.to_states(start, course, self.pos[near], self.course[near]).curves
@@ -367,50 +267,6 @@ class RRTStar:
         self.length[moved] += shift
 
     # --- guides -------------------------------------------------------------------------------
-    def _via_points(self, guide: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-        """Points along a guide (its corners kept), their arc lengths, the guide's course at each and
-        the guide's cost from its start to each."""
-        spacing = GUIDE_SPACING_STEPS * self.params.step_m
-        legs = np.hypot(*np.diff(guide, axis=0).T)
-        parts = np.maximum(1, np.ceil(legs / spacing)).astype(int)
-        fractions = np.concatenate([np.arange(k) / k for k in parts])
-        leg = np.repeat(np.arange(len(legs)), parts)
-        via = np.vstack([guide[leg] + fractions[:, None] * (guide[leg + 1] - guide[leg]), guide[-1:]])
-        along = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(via, axis=0).T))])
-        window = GUIDE_COURSE_STEPS * self.params.step_m
-        behind = np.column_stack([np.interp(along - window, along, via[:, k]) for k in range(2)])
-        ahead = np.column_stack([np.interp(along + window, along, via[:, k]) for k in range(2)])
-        courses = bearing(ahead - behind)
-        costs = self.objective.motion_costs(self.motion.sampled(straights(via[:-1], via[1:])))
-        return via, along, courses, np.concatenate([[0.0], np.cumsum(costs)])
-
-    def _guide_options(self, node: int, at: int, via: np.ndarray, along: np.ndarray, courses: np.ndarray,
-                       cost_along: np.ndarray) -> list[tuple[int, Motions, int, float]]:  # fmt: skip
-        """The valid motions from a node at via point `at` to the via points within reach and to the
-        goal, best first:
-        those within the slack of the guide's cost, farthest first, then the others by their excess
-        over it; each as (via index, motions, the motion's index in them, its cost)."""
-        reach = int(np.searchsorted(along, along[at] + GUIDE_REACH_STEPS * self.params.step_m, side="right"))
-        ahead = np.arange(at + 1, min(max(reach, at + 2), len(via)))
-        if ahead[-1] != len(via) - 1:  # the goal from anywhere: a bend near it may be too tight to follow
-            ahead = np.append(ahead, len(via) - 1)
-        k = len(ahead)
-        start, course = _rows(self.pos[node], k), np.full(k, self.course[node])
-        onto = self.motion.to_states(start, course, via[ahead], courses[ahead]).curves
-        free = self.motion.to_points(start, course, via[ahead]).curves  # arriving on any course
-        exists = np.flatnonzero(np.isfinite(np.concatenate([onto.length, free.length])))
-        if not len(exists):
-            return []
-        motions = self.motion.sampled(Curves.joined([onto, free]).select(exists))
-        target = np.concatenate([ahead, ahead])[exists]
-        cost = self.objective.motion_costs(motions)
-        ok = self.validator.valid(motions, np.full(len(exists), self.length[node] / self.speed))
-        excess = cost - (cost_along[target] - cost_along[at]) * (1.0 + GUIDE_COST_SLACK)
-        within = excess <= COST_TOLERANCE
-        # within the slack first, farthest first and then cheapest; the others by their excess
-        order = np.lexsort((np.where(within, cost, excess), np.where(within, -target, 0), ~within))
-        return [(int(target[i]), motions, int(i), float(cost[i])) for i in order if ok[i]]
-
     def adopt_guide(self, guide: np.ndarray, deadline: float | None = None) -> int:
         """Sail a guide polyline (from the root's position to the goal) as motions of the ship and add
         them to the tree: from the root, each time the farthest via point that one valid motion
@@ -419,13 +275,15 @@ class RRTStar:
         the way) it backs up and tries the next-best motion of the node before, at most
         GUIDE_BACKTRACKS times. A guide that does not reach the goal leaves the tree as it was: its
         nodes would be a dead end that draws the samples' nearest nodes. Returns the nodes added."""
-        via, along, courses, cost_along = self._via_points(np.asarray(guide, float))
-        last, before, backtracks = len(via) - 1, self.n, 0
+        via = ViaPoints(np.asarray(guide, float), self.params.step_m, self.motion, self.objective)
+        last, before, backtracks = len(via.points) - 1, self.n, 0
         stack: list[tuple[int, int, list | None]] = [(0, 0, None)]  # (node, via index, options left)
         while stack and (deadline is None or time.perf_counter() < deadline):
             node, at, options = stack[-1]
             if options is None:
-                options = self._guide_options(node, at, via, along, courses, cost_along)
+                options = via.options(
+                    at, self.pos[node], self.course[node], self.length[node] / self.speed, self.validator
+                )
                 stack[-1] = (node, at, options)
             if not options:
                 stack.pop()
@@ -437,8 +295,8 @@ class RRTStar:
             if at == last:
                 self._reach_goal(node, motions, k, cost)
                 return self.n - before
-            new = self._add(via[at], node, motions, k, cost)
-            self.grid.insert(new, via[at][0], via[at][1])
+            new = self._add(via.points[at], node, motions, k, cost)
+            self.neighbours.add(new, via.points[at])
             stack.append((new, at, None))
         self._remove_from(before)
         return 0
@@ -446,7 +304,7 @@ class RRTStar:
     def _remove_from(self, first: int) -> None:
         """Remove the nodes from index `first` on (all added after it, none of them the goal)."""
         for i in range(first, self.n):
-            self.grid.remove(i, self.pos[i, 0], self.pos[i, 1])
+            self.neighbours.remove(i, self.pos[i])
             parent = int(self.parent[i])
             if parent < first:
                 self.children[parent].remove(i)
@@ -484,7 +342,7 @@ class RRTStar:
         to_goal = float(np.hypot(*(new_point - self.goal)))
         if to_goal <= 1e-9 and self.goal_index >= 0:
             return -1
-        near = self._near(new_point, self._radius())  # the grid never holds the goal node
+        near = self.neighbours.near(new_point, self._radius())  # never the goal node: it is not added
         candidates = near if nearest in near.tolist() else np.append(near, nearest)  # list: no ufunc call
         new = self._insert_best(new_point, candidates)
         if new < 0:
@@ -492,12 +350,14 @@ class RRTStar:
         if to_goal <= 1e-9:
             self.goal_index = new
             return new
-        self.grid.insert(new, new_point[0], new_point[1])
+        self.neighbours.add(new, new_point)
         if self.goal_index >= 0 and to_goal <= self._radius():
             near = np.append(near, self.goal_index)
         self._rewire(new, near)
         if self.goal_index < 0 and to_goal <= GOAL_REACH_STEPS * step:
-            self.goal_index = self._insert_best(self.goal, np.union1d(self._near(self.goal, step), [new]))
+            self.goal_index = self._insert_best(
+                self.goal, np.union1d(self.neighbours.near(self.goal, step), [new])
+            )
         return new
 
     def _note_best(self, t_start: float, trace: list[tuple[float, float]]) -> None:
@@ -548,7 +408,7 @@ class RRTStar:
                     self._adopt_guides(guides, deadline, t_start, trace)
             iterations += 1
             sample = self._next_sample()
-            new = self._extend(sample, self._nearest(sample))
+            new = self._extend(sample, self.neighbours.nearest(sample, self.goal_index))
             # a goal-biased sample is followed step by step while the way is free (RRT-Connect's
             # greedy extension); every step is a regular RRT* insertion with BestParent and ReWire
             while sample is self.goal and new >= 0 and self.goal_index < 0 and time.perf_counter() < deadline:

@@ -26,6 +26,7 @@ from garrt_enc.area.navigable_area import NavigableArea
 from garrt_planner.density.grid import DensityGrid
 from garrt_planner.planning.planner import plan
 from garrt_planner.planning.problem import PlannerParameters, Status
+from garrt_planner.search import samplers
 from garrt_planner.search.cache import IdentityCache
 from garrt_planner.search.guide import MESH_EDGE_M, cheapest_guide, shortest_guide
 from garrt_planner.search.motion_validator import MotionValidator
@@ -99,7 +100,8 @@ def test_the_whole_area_mesh_is_made_only_when_it_fits_the_deadline():
 
 
 def test_every_motion_of_an_adopted_guide_is_valid_and_its_costs_are_the_objective_s():
-    from garrt_planner.search.rrt_star import RRTStar, SearchParameters
+    from garrt_planner.search.rrt_star import RRTStar
+    from garrt_planner.search.search_types import SearchParameters
 
     area = zigzag_area()
     own = _ship(200.0, 150.0, 0.0)
@@ -125,7 +127,8 @@ def test_a_guide_the_ship_cannot_sail_to_the_goal_leaves_the_tree_as_it_was():
     """Head-on on one line: the straight guide runs through the target's comfort zone (the ships meet
     about 3.4 km north, on the line), so no motion along it reaches the goal and the nodes it added
     are taken out again, of the tree, its children lists and its nearest-node grid."""
-    from garrt_planner.search.rrt_star import RRTStar, SearchParameters
+    from garrt_planner.search.rrt_star import RRTStar
+    from garrt_planner.search.search_types import SearchParameters
 
     area = channel_area(island=False)
     own, goal = own_ship(1000.0, 300.0, 0.0, 12.0), (1000.0, 11900.0)
@@ -135,7 +138,7 @@ def test_a_guide_the_ship_cannot_sail_to_the_goal_leaves_the_tree_as_it_was():
                      SearchParameters(time_budget_s=None, max_iterations=300, seed=5))  # fmt: skip
     assert search.adopt_guide(np.array([own.position, goal])) == 0
     assert search.n == 1 and search.goal_index < 0 and search.children == [[]]
-    assert [i for cell in search.grid.cells.values() for i in cell] == [0]
+    assert [i for cell in search.neighbours.grid.cells.values() for i in cell] == [0]
     result = search.run()  # the search goes on from the root alone
     assert result.path is not None and validator.track_valid(result.path.curves)
 
@@ -146,7 +149,9 @@ def test_a_bend_too_tight_beside_the_goal_is_cut_by_a_motion_straight_to_the_goa
     the corner, so following the guide to its end costs a loop; the island blocks the motion from
     the root straight to the goal, so a node along the guide, past the island, must turn for the
     goal. The adopted path costs at most the guide's length (3,650 m) plus the guide's slack."""
-    from garrt_planner.search.rrt_star import GUIDE_COST_SLACK, RRTStar, SearchParameters
+    from garrt_planner.search.guide_sailing import GUIDE_COST_SLACK
+    from garrt_planner.search.rrt_star import RRTStar
+    from garrt_planner.search.search_types import SearchParameters
 
     water = shapely.box(0.0, 0.0, 6000.0, 6000.0).difference(shapely.box(940.0, 1500.0, 1300.0, 2500.0))
     area = NavigableArea.from_geometry(water, FRAME, draught_m=9.0)
@@ -220,6 +225,31 @@ def test_a_density_without_any_f_in_the_water_leaves_the_search_uniform():
     assert DensitySampler.over(empty, area.geometry) is None
     result = plan(problem(area, own_ship(), (1000.0, 11500.0), density=empty), params(iterations=300))
     assert result.status == Status.NO_RISK and result.waypoints
+
+
+def test_a_sampler_registered_by_its_name_is_one_the_planner_takes(monkeypatch):
+    """A new uniform sampler is one class under @uniform_sampler: the planner's parameters accept its
+    name, the node parameter describes it and the search is set up with it."""
+    monkeypatch.setitem(samplers.SAMPLERS, "wrapped", None)  # undone after the test
+    monkeypatch.setitem(samplers._NOTES, "wrapped", "")
+
+    @samplers.uniform_sampler("wrapped", "a test's")
+    class WrappedSampler:
+        made: list[WrappedSampler] = []
+
+        def __init__(self, area: NavigableArea) -> None:
+            self.base = area.triangulation_sampler()
+            self.seconds_per_sample = self.base.seconds_per_sample
+            self.made.append(self)
+
+        def sample(self, n: int, rng: np.random.Generator) -> np.ndarray:
+            return self.base.sample(n, rng)
+
+    assert samplers.sampler_choices().endswith(", rejection (the baseline) or wrapped (a test's)")
+    area = channel_area(width=2000.0, island=False)
+    result = plan(problem(area, own_ship(), (1000.0, 11500.0)),
+                  dataclasses.replace(params(iterations=300), sampler="wrapped"))  # fmt: skip
+    assert result.status == Status.NO_RISK and WrappedSampler.made
 
 
 def test_the_identity_cache_keeps_values_for_the_same_objects_only():
