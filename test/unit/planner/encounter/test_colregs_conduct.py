@@ -25,9 +25,10 @@ from garrt_planner.encounter.colregs import (
     starboard_preferred,
 )
 from garrt_planner.encounter.kinematics import OwnShip, Vessel
-from garrt_planner.planning.planner import _with_preferences, plan
+from garrt_planner.planning.planner import plan
 from garrt_planner.planning.problem import Status
 from garrt_planner.planning.setup import reaction_straight
+from garrt_planner.planning.staged_search import with_preferences
 from garrt_planner.search.motion_validator import MotionValidator
 
 OPEN = NavigableArea.from_geometry(
@@ -379,5 +380,5 @@ def test_the_preferred_distance_is_asked_only_of_targets_the_reaction_straight_k
         for i, b in enumerate(np.linspace(0.0, 2.0 * math.pi, 100, endpoint=False))
     ]
     validator = MotionValidator(OPEN, OWN, [near, *far])
-    asked = _with_preferences(validator, reaction_straight(OWN), 926.0, 0.0).preferred_cpa_m
+    asked = with_preferences(validator, reaction_straight(OWN), 926.0, 0.0).preferred_cpa_m
     assert asked[0] == 0.0 and np.all(asked[1:] == 926.0)
