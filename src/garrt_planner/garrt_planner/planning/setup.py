@@ -16,6 +16,7 @@ from garrt_enc.mesh.sampling import Sampler
 from garrt_planner.encounter.colregs import (
     Assessment,
     SideRule,
+    acted_on,
     side_rules,
     starboard_first,
 )
@@ -75,7 +76,15 @@ def plan_validator(problem: PlanningProblem, params: PlannerParameters, assessme
     for less in (hull, 0.0):  # the start inside the grown zone: grow it less until the ship is out
         band = np.where(points_in_domains(start_body, grown_semi_axes(bare, band))[:, 0], less, band)
     validator.set_zone_growth(hull + margin, band)
+    validator.first_alteration_range_m = first_alteration_range(own, assessments)
     return validator, np.flatnonzero(points_in_domains(start_body, bare)[:, 0])
+
+
+def first_alteration_range(own: OwnShip, assessments: list[Assessment]) -> float:
+    """How far along the own track the first-alteration rules hold: to the closest approach of the
+    last target the own ship acts on."""
+    acted = acted_on(assessments)
+    return own.speed * max(a.tcpa_s for a in acted) if acted else math.inf
 
 
 def mesh_guides(

@@ -95,26 +95,43 @@ class StagedSearch:
         preferred, min_alteration = params.preferred_cpa_m, math.radians(params.min_alteration_deg)
         if not validator.targets or not (preferred > 0.0 or min_alteration > 0.0):
             return self._search(root, validator, deadline), validator, 0.0
-        first = self._side_preferred(with_preferences(validator, reaction, preferred, min_alteration))
+        first = self._side_preferred(
+            with_preferences(validator, reaction, preferred, min_alteration), reaction
+        )
         tried = self._search(root, first, deadline, give_up_at=FIRST_TRY_SHARE)
         if tried.path is not None:
             return tried, first, preferred
-        half = self._side_preferred(with_preferences(validator, reaction, 0.5 * preferred, 0.0))
-        ladder = [half] if preferred > 0.0 else []
-        ladder += [self._side_preferred(validator)] if self.preferred_passing is not None else []
-        ladder += [validator]
-        relaxations = list(zip((RELAXED_SHARE, SIDE_FREE_SHARE)[3 - len(ladder) :], ladder[1:], strict=True))
-        found = self._search(root, ladder[0], deadline, tried, relaxations=relaxations)
+        levels = self._relaxation_levels(reaction)
+        relaxations = list(levels[1:])
+        found = self._search(root, levels[0][1], deadline, tried, relaxations=relaxations)
         kept = 0.5 * preferred if found.relaxed == 0 and preferred > 0.0 else 0.0
-        return found, ladder[found.relaxed], kept
+        return found, levels[found.relaxed][1], kept
 
-    def _side_preferred(self, validator: MotionValidator) -> MotionValidator:
+    def _relaxation_levels(self, reaction: Curves) -> list[tuple[float, MotionValidator]]:
+        """The search's levels after the first try, each (from what share of the budget on, validator):
+        half the preferred distance, then the comfort zones alone (from RELAXED_SHARE on); where the
+        rules leave the passing side free, the zones with the side preferred come before the zones
+        alone (from SIDE_FREE_SHARE on)."""
+        validator, preferred = self.validator, self.params.preferred_cpa_m
+        side = self._side_preferred(validator, reaction)
+        sided = side is not validator
+        if preferred <= 0.0:
+            return [(0.0, side), (SIDE_FREE_SHARE, validator)] if sided else [(0.0, validator)]
+        half = self._side_preferred(with_preferences(validator, reaction, 0.5 * preferred, 0.0), reaction)
+        if sided:
+            return [(0.0, half), (RELAXED_SHARE, side), (SIDE_FREE_SHARE, validator)]
+        return [(0.0, half), (RELAXED_SHARE, validator)]
+
+    def _side_preferred(self, validator: MotionValidator, reaction: Curves) -> MotionValidator:
         """The validator asking also for the passing a master prefers where the rules leave the side
-        free (the tries that ask for more than the comfort zones; the last relaxation drops it too)."""
+        free (the tries that ask for more than the comfort zones; the last relaxation drops it too).
+        A preferred side the reaction straight already breaks is not asked: what the ship cannot keep
+        now is not asked of it."""
         if self.preferred_passing is None:
             return validator
-        rules = [*validator.side_rules, *self.preferred_passing]
-        return dataclasses.replace(validator, starboard_first=True, side_rules=rules)
+        kept = [rule for rule in self.preferred_passing
+                if dataclasses.replace(validator, side_rules=[*validator.side_rules, rule]).track_valid(reaction)]  # fmt: skip
+        return dataclasses.replace(validator, starboard_first=True, side_rules=[*validator.side_rules, *kept])
 
     def _search(self, root: Root, validator: MotionValidator, deadline: float | None,
                 before: SearchResult | None = None, give_up_at: float | None = None,

@@ -19,6 +19,7 @@ Nothing here knows the tree: the search hands in motions and start times and get
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -142,6 +143,9 @@ class MotionValidator:
     # the same for a motion that starts inside a grown zone, until it is out (None: zone_growth_m)
     band_growth_m: float | np.ndarray | None = None
     starboard_first: bool = False  # the first alteration from the own course must be to starboard
+    # ... while the ship is this far along its track at most (past the encounters, a turn to port is
+    # the way back, not a first alteration)
+    first_alteration_range_m: float = math.inf
     min_alteration_rad: float = 0.0  # a first alteration from the own course turns at least this
     # every comfort zone holds at least the circle of this radius (one for all, or one per target): the
     # passing distance a master prefers (the planner relaxes it where the water does not allow it)
@@ -228,6 +232,7 @@ class MotionValidator:
         start = wrap_angle(curves.course - self.own_ship.course)
         unseen = (
             (along >= -ON_TRACK_TOLERANCE_M)
+            & (along <= self.first_alteration_range_m)
             & (np.abs(across) <= spread)
             & (np.abs(start) <= UNSEEN_ALTERATION_RAD)
         )

@@ -27,7 +27,7 @@ from garrt_planner.encounter.colregs import (
 from garrt_planner.encounter.kinematics import OwnShip, Vessel
 from garrt_planner.planning.planner import plan
 from garrt_planner.planning.problem import Status
-from garrt_planner.planning.setup import reaction_straight
+from garrt_planner.planning.setup import plan_validator, reaction_straight
 from garrt_planner.planning.staged_search import with_preferences
 from garrt_planner.search.motion_validator import MotionValidator
 
@@ -382,3 +382,45 @@ def test_the_preferred_distance_is_asked_only_of_targets_the_reaction_straight_k
     validator = MotionValidator(OPEN, OWN, [near, *far])
     asked = with_preferences(validator, reaction_straight(OWN), 926.0, 0.0).preferred_cpa_m
     assert asked[0] == 0.0 and np.all(asked[1:] == 926.0)
+
+
+def test_a_vessel_overtaken_close_abeam_to_port_of_her_is_still_planned_for():
+    """A 30 m vessel 65 m ahead and 150 m to starboard: the reaction straight already passes her beam on
+    her port side, so her starboard side is not asked of the plan (what the ship cannot keep now is
+    not asked of it), and the plan is made, not refused as a broken constraint."""
+    close = target(150.0, 65.0, 0.0, 5.0, length=30.0, mmsi=1)
+    result = plan(
+        problem(OPEN, OWN, (0.0, 12000.0), [close], plan_without_risk=False), params(iterations=2000)
+    )
+    assert result.status == Status.SUCCESS, result.message
+
+
+def test_rule_18_prefers_starboard_only_for_a_vessel_not_on_the_own_port_side():
+    """Not under command, crossing 3 km off: from starboard the habit of a starboard alteration is asked;
+    from port it is not (a turn to starboard would take the own ship across her bow the long way)."""
+    from_starboard = Vessel(3000.0, 3000.0, math.radians(270.0), 5.0, 100.0, 1, nav_status=2)
+    from_port = Vessel(-3000.0, 3000.0, math.radians(90.0), 5.0, 100.0, 2, nav_status=2)
+    (a,) = assess(OWN, [from_starboard])
+    (b,) = assess(OWN, [from_port])
+    assert a.encounter == b.encounter == Encounter.KEEP_OUT_OF_WAY
+    assert starboard_preferred([a]) == [] and starboard_preferred([b]) is None
+
+
+def test_the_first_alteration_rule_ends_at_the_encounter():
+    """Past the last closest approach (here 2 km along the track) a turn to port from the own course
+    line is the way back, not a first alteration: refused 1.5 km along, free 5 km along."""
+    validator = MotionValidator(OPEN, OWN, starboard_first=True, first_alteration_range_m=2000.0)
+    starts = np.array([[26.0, 1500.0], [26.0, 5000.0]])
+    motions = validator.motion.to_points(starts, np.radians([1.0, 1.0]), starts + [-2000.0, 2500.0])
+    assert validator.valid(motions, np.zeros(2)).tolist() == [False, True]
+    unbounded = MotionValidator(OPEN, OWN, starboard_first=True)
+    assert unbounded.valid(motions, np.zeros(2)).tolist() == [False, False]
+
+
+def test_a_plans_first_alteration_rule_holds_to_the_last_closest_approach():
+    """Head-on 6 km ahead at 10 kn against 12 kn: the closest approach comes after 6000 / (22 kn) s,
+    when the own ship is 12 / 22 of 6 km along its track."""
+    head_on = target(0.0, 6000.0, 180.0, 10.0, mmsi=1)
+    prob = problem(OPEN, OWN, (0.0, 12000.0), [head_on], plan_without_risk=False)
+    validator, _ = plan_validator(prob, params(), assess(OWN, [head_on]))
+    assert validator.first_alteration_range_m == pytest.approx(6000.0 * 12.0 / 22.0, rel=1e-6)
