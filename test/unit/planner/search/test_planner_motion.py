@@ -131,3 +131,14 @@ def test_a_target_is_checked_wherever_the_motion_can_reach_it():
     for name, (target, clear) in cases.items():
         validator = MotionValidator(water, own, [target], cross_track_allowance_m=0.0)
         assert bool(validator.clear_of_targets(straight, np.zeros(1))[0]) == clear, name
+    # A loop that ends 200 m from its start swings out 660 m: a vessel lying 760 m off along that
+    # line, her 160 m half-length towards it, is reached at the loop's far side (not by its end).
+    loop = ShipMotion(RADIUS).to_states(
+        np.zeros((1, 2)), np.zeros(1), np.array([[0.0, 200.0]]), np.array([math.pi])
+    )
+    far = loop.points[0][np.hypot(*loop.points[0].T).argmax()]
+    assert np.hypot(*far) > 600.0 and np.hypot(*loop.points[0][-1]) == pytest.approx(200.0)
+    out = far / np.hypot(*far) * (np.hypot(*far) + 100.0)
+    lying = Vessel(float(out[0]), float(out[1]), math.atan2(*far), 0.0, 40.0, 4)
+    validator = MotionValidator(water, own, [lying], cross_track_allowance_m=0.0)
+    assert not validator.clear_of_targets(loop, np.zeros(1))[0]
