@@ -74,10 +74,10 @@ def s_bend(turn_deg: float, straight_m: float, radius: float) -> np.ndarray:
     return np.array([[0.0, 0.0], first, second, second + (wheel_over + LEG_M) * _heading(0.0)])
 
 
-def stray_m(points: np.ndarray, length: float, radius: float, speed: float, reaction_s: float) -> float:
+def stray_m(points: np.ndarray, length: float, radius: float, speed: float, nomoto_t_s: float) -> float:
     """The largest distance of the simulated ship's positions from the planned track."""
     waypoints = np.column_stack([points, wheel_over_radii(points, radius)])
-    ship = simulated_ship(ShipState(0.0, 0.0, 0.0, speed), length, radius, reaction_s)
+    ship = simulated_ship(ShipState(0.0, 0.0, 0.0, speed), length, radius, nomoto_t_s)
     length_m = float(np.linalg.norm(np.diff(points, axis=0), axis=1).sum())
     sailed = sail(ship, [tuple(w) for w in waypoints], STEP_S, 4.0 * length_m / speed)
     planned, _ = sample_track(waypoint_track(waypoints), SPACING_M)
@@ -86,12 +86,14 @@ def stray_m(points: np.ndarray, length: float, radius: float, speed: float, reac
 
 
 def ships() -> list[OwnShip]:
-    out = []
-    for length in LENGTHS_M:
-        for per_length in RADII_PER_LENGTH:
-            radius = min(800.0, max(100.0, per_length * length))
-            out += [OwnShip(0.0, 0.0, 0.0, kn * KNOT_M_S, length, 0, 5.0, radius) for kn in SPEEDS_KN]
-    return out
+    hulls = sorted(
+        {(length, min(800.0, max(100.0, k * length))) for length in LENGTHS_M for k in RADII_PER_LENGTH}
+    )
+    return [
+        OwnShip(0.0, 0.0, 0.0, kn * KNOT_M_S, length, 0, 5.0, radius)
+        for length, radius in hulls
+        for kn in SPEEDS_KN
+    ]
 
 
 def manoeuvres(own: OwnShip) -> dict[str, np.ndarray]:

@@ -3,8 +3,9 @@
 The problem: a head-on in open deep water (one 30 x 30 nmi depth area), the own ship at 12 kn with a
 150 m hull and R 400 m, the target 3 nmi ahead on the reciprocal course, the goal 10 nmi ahead. To
 it are added N far-off targets, none at risk: 8-14 nmi away, heading away from the own ship within
-30 deg, at 8-14 kn (a harbour approach has dozens in view). Each N is planned with the same seeds and
-a 1 s budget; the counts alternate within each seed so that load on the machine falls on all alike.
+30 deg, at 8-14 kn: what traffic not at risk costs (a harbour approach has dozens in view; targets at
+risk cost their full check in any case). Each N is planned with the same seeds and a 1 s budget; within
+each seed the counts run in a shuffled order, so that load on the machine falls on all alike.
 Reported per N: the median iterations in the budget and their ratio to N = 0, the first solution's
 time and the planning time (median and worst), the statuses.
 
@@ -96,7 +97,7 @@ def main() -> int:
     one_plan(0, 0)  # compile and warm the caches outside the measurement
     runs: dict[int, list[dict]] = {n: [] for n in COUNTS}
     for seed in seeds:
-        for n in COUNTS:
+        for n in np.random.default_rng(seed).permutation(COUNTS).tolist():
             runs[n].append(one_plan(n, seed))
             r = runs[n][-1]
             print(f"bench_busy_waters: seed {seed}, {n} far targets: {r['iterations']} iterations, first "

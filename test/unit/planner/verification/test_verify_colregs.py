@@ -34,9 +34,9 @@ def _target_at(
     ("bearing", "course", "expected"),
     [
         (0.0, 180.0, Obligation.HEAD_ON),  # 14(a): dead ahead, reciprocal
-        (15.0, 180.0, Obligation.HEAD_ON),  # 14(c): within the doubt band beyond 6 deg (6 + 10)
+        (15.0, 180.0, Obligation.HEAD_ON),  # 14(c): the own ship 15 deg off her bow, within 6 + 10
         (-15.0, 180.0, Obligation.HEAD_ON),  # ... on either side: never stand on in doubt
-        (17.0, 180.0, Obligation.GIVE_WAY),  # beyond the band: a crossing from starboard
+        (17.0, 180.0, Obligation.GIVE_WAY),  # 17 deg off her bow, beyond 6 + 10: a crossing from starboard
         (-17.0, 180.0, Obligation.STAND_ON),  # ... from port
         (3.0, 195.0, Obligation.HEAD_ON),  # 15 deg off reciprocal: in the band
         (3.0, 197.0, Obligation.GIVE_WAY),  # 17 deg off: crossing
