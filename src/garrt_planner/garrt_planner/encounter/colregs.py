@@ -331,15 +331,12 @@ def side_rules(
 
 def starboard_preferred(assessments: list[Assessment]) -> list[SideRule] | None:
     """The passing a master prefers where the rules leave the side free, or None where they do not:
-    the own ship overtakes (rule 13), or keeps out of the way of a vessel under way (rule 18) that is
-    not on her port side. Then its first seen alteration is to starboard, and it passes each overtaken
-    vessel on her starboard side (the side rules returned; indices follow `assessments`): the habit of
-    the sea, not a rule, so it is asked first and dropped where the water does not allow it."""
-    if not any(
-        a.encounter == Encounter.OVERTAKING
-        or (a.encounter == Encounter.KEEP_OUT_OF_WAY and a.relative_bearing_rad >= 0.0)
-        for a in assessments
-    ):
+    the own ship overtakes (rule 13) or keeps out of the way of a vessel under way (rule 18). Then its
+    first seen alteration is to starboard, and it passes each overtaken vessel on her starboard side
+    (the side rules returned; indices follow `assessments`): the habit of the sea, not a rule, so it is
+    asked first and dropped where the water does not allow it. A vessel of rule 18 crossing from port
+    too: turning to port towards her, for her stern, took the own ship into her zone."""
+    if not any(a.encounter in (Encounter.OVERTAKING, Encounter.KEEP_OUT_OF_WAY) for a in assessments):
         return None
     return [  # abeam of her only on her starboard side
         SideRule(i, crossing_axis=0, forbidden_from=-math.inf, forbidden_to=0.0)

@@ -395,15 +395,15 @@ def test_a_vessel_overtaken_close_abeam_to_port_of_her_is_still_planned_for():
     assert result.status == Status.SUCCESS, result.message
 
 
-def test_rule_18_prefers_starboard_only_for_a_vessel_not_on_the_own_port_side():
-    """Not under command, crossing 3 km off: from starboard the habit of a starboard alteration is asked;
-    from port it is not (a turn to starboard would take the own ship across her bow the long way)."""
+def test_rule_18_prefers_starboard_for_a_vessel_on_either_side():
+    """Not under command, crossing 3 km off, from starboard or from port: the habit of a starboard
+    alteration is asked in both (towards her stern from port, the own ship ran into her zone)."""
     from_starboard = Vessel(3000.0, 3000.0, math.radians(270.0), 5.0, 100.0, 1, nav_status=2)
     from_port = Vessel(-3000.0, 3000.0, math.radians(90.0), 5.0, 100.0, 2, nav_status=2)
     (a,) = assess(OWN, [from_starboard])
     (b,) = assess(OWN, [from_port])
     assert a.encounter == b.encounter == Encounter.KEEP_OUT_OF_WAY
-    assert starboard_preferred([a]) == [] and starboard_preferred([b]) is None
+    assert starboard_preferred([a]) == [] and starboard_preferred([b]) == []
 
 
 def test_the_first_alteration_rule_ends_at_the_encounter():
