@@ -490,13 +490,15 @@ def _encounter_rows(cases: list[dict]) -> list[list]:
     return rows
 
 
+def _unrecorded(name: str) -> str:
+    """The line for a benchmark whose result file is missing: how to make it."""
+    return f"**Not available in this run:** `{name}.json` (run `python bench/bench_{name}.py`).\n"
+
+
 def encounters_section(encounters: dict | None) -> str:
     text = "## Encounters in closed loop, scored by the COLREGs\n\n"
     if encounters is None:
-        return (
-            text
-            + "**Not available in this run:** `encounters.json` (run `python bench/bench_encounters.py`).\n"
-        )
+        return text + _unrecorded("encounters")
     s = encounters["summary"]
     criteria = ", ".join(f"{name} {c['passed']}/{c['of']}" for name, c in s["criteria"].items())
     text += (
@@ -523,10 +525,7 @@ def encounters_section(encounters: dict | None) -> str:
 def busy_waters_section(busy: dict | None) -> str:
     text = "## Busy waters: planning against the number of targets in view\n\n"
     if busy is None:
-        return (
-            text
-            + "**Not available in this run:** `busy_waters.json` (run `python bench/bench_busy_waters.py`).\n"
-        )
+        return text + _unrecorded("busy_waters")
     text += (
         "From `busy_waters.json` (`bench/bench_busy_waters.py`): a head-on in open deep water (12 kn, R 400 m, "
         "the target 3 nmi ahead) with N far-off targets added (8-14 nmi away, heading away, none at risk), "
